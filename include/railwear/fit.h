@@ -108,9 +108,10 @@ typedef struct rw_fit_opts {
   int outlier_min_neighbours;  /* fewer neighbours -> outlier (default 2) */
   int outlier_window;          /* RW_OUTLIER_ORDERED: +-index window (8) */
   size_t max_fit_points;       /* subsample the kept points evenly to at most
-                               ** this many for steps 2-4 (default 600, i.e.
-                               ** all of a usual profile; 0 = all; 300 is
-                               ** ~15 % faster and ~25 % noisier) */
+                               ** this many for steps 3-4 (default 0 = all:
+                               ** the fit's noise falls as 1/sqrt(points),
+                               ** tests/golden; 300 is ~15 % faster than 500
+                               ** and ~25 % noisier) */
   double ref_step_mm;          /* resampling step of the fitter's private copy
                                ** of the nominal polyline (default 0.3 mm:
                                ** chord error 0.004 mm on an R3 fillet) */

@@ -90,6 +90,11 @@ typedef struct rw_wear_opts {
   int line_degree;        /* [2] ROBUST: degree of that local polynomial (1 or
                           ** 2; 2 has no bias from the curvature of the wear
                           ** shape, 1 has 2.25 x less variance) */
+  int adapt_windows;      /* [1] ROBUST: scale both windows by
+                          ** (sigma^2 ds / (0.2^2 0.38))^(1/7), sigma the
+                          ** estimated noise and ds the median point spacing
+                          ** (clamped to 0.5..1: denser or cleaner data get
+                          ** narrower windows; doc/wear.md); 0: as given */
   double zone_window_mm;  /* [4] ROBUST: half-width of the smoothing that
                           ** finds the worn / flowed zones, and of the
                           ** dilation of their cores */

@@ -159,10 +159,11 @@ rw_status rw_store_put_layout(rw_store *st, const char *line,
                               const char *track, const rw_layout_elem *elems,
                               size_t n, rw_error *err);
 
-/* Which rail is the high (outer) rail over [km_a, km_b): among the curve and
-** transition elements overlapping the interval, the one with the longest
-** overlap decides: radius > 0 (turns left) -> RW_SIDE_RIGHT, radius < 0 ->
-** RW_SIDE_LEFT.  *high = RW_SIDE_UNKNOWN on straights or with no layout.
+/* Which rail is the high (outer) rail over [km_a, km_b): the curve and
+** transition length overlapping the interval is summed per hand, and the
+** longer hand decides: turning left (radius > 0) -> RW_SIDE_RIGHT, turning
+** right (radius < 0) -> RW_SIDE_LEFT.  *high = RW_SIDE_UNKNOWN on straights
+** or with no layout (rw_km_row also gives both lengths).
 ** Errors: RW_EINVAL, RW_EDB. */
 rw_status rw_store_high_rail(rw_store *st, const char *line, const char *track,
                              double km_a, double km_b, rw_side *high,
@@ -257,6 +258,10 @@ typedef struct rw_km_row {
   int64_t count;            /* profiles in the bin */
   rw_km_stat w1, w2, w3, area; /* area = area_total_mm2 */
   rw_side high_rail;        /* rw_store_high_rail over the bin */
+  double right_high_km;     /* curve + transition length in the bin where the
+                            ** right rail is the high one (left-hand curves) */
+  double left_high_km;      /* ... where the left rail is (right-hand curves);
+                            ** both > 0: curves of both hands in the bin */
 } rw_km_row;
 
 typedef struct rw_km_query {

@@ -16,7 +16,9 @@ static void km_usage(FILE *f) {
           "Per-kilometre wear of one track: for every rail, km bin and campaign the\n"
           "number of profiles and the median and p95 (R type 7 quantiles) of W1, W2,\n"
           "W3 (mm) and the total worn area (mm^2).  'pos' says whether the rail is\n"
-          "the high or the low rail in a curve (from the stored track layout).\n\n"
+          "the high or the low rail in the curves of the bin (from the stored track\n"
+          "layout), 'mixed' with both lengths when the bin holds curves of both hands\n"
+          "(use a smaller --bin to separate them).\n\n"
           "  --db FILE       railwear database (opened read-only)\n"
           "  --track T       track id\n"
           "  --line L        line id (needed when the track id exists on several lines)\n"
@@ -56,9 +58,20 @@ static void put_num(FILE *f, double v, int json, int width, int prec) {
     fprintf(f, "%*s", width, "-");
 }
 
+/* Curve length (km) of the bin where this row's rail is the high / the
+** low rail. */
+static double high_km(const rw_km_row *r) {
+  return r->rail == RW_SIDE_RIGHT ? r->right_high_km : r->left_high_km;
+}
+static double low_km(const rw_km_row *r) {
+  return r->rail == RW_SIDE_RIGHT ? r->left_high_km : r->right_high_km;
+}
+
 static const char *position(const rw_km_row *r) {
-  if (r->high_rail == RW_SIDE_UNKNOWN) return "";
-  return r->high_rail == r->rail ? "high" : "low";
+  if (high_km(r) > 0 && low_km(r) > 0) return "mixed";
+  if (high_km(r) > 0) return "high";
+  if (low_km(r) > 0) return "low";
+  return "";
 }
 
 static int print_row(const rw_km_row *r, void *user) {
@@ -90,6 +103,7 @@ static int print_row(const rw_km_row *r, void *user) {
       rw_cli_json_str(f, position(r));
     else
       fputs("null", f);
+    fprintf(f, ", \"high_km\": %.4f, \"low_km\": %.4f", high_km(r), low_km(r));
     fputc('}', f);
   } else {
     fprintf(f, "%-5s %9.3f %9.3f  %-16s %-10s %6lld ", rw_store_side_name(r->rail), r->km_start,
@@ -102,7 +116,10 @@ static int print_row(const rw_km_row *r, void *user) {
     put_num(f, r->w3.p95, 0, 7, 2);
     put_num(f, r->area.median, 0, 9, 1);
     put_num(f, r->area.p95, 0, 9, 1);
-    fprintf(f, "  %s\n", position(r));
+    if (!strcmp(position(r), "mixed"))
+      fprintf(f, "  mixed (high %.2f km, low %.2f km)\n", high_km(r), low_km(r));
+    else
+      fprintf(f, "  %s\n", position(r));
   }
   o->rows++;
   return 0;

@@ -76,7 +76,7 @@ void rw_fit_opts_init(rw_fit_opts *o) {
   o->outlier_radius_mm = 1.5;
   o->outlier_min_neighbours = 2;
   o->outlier_window = 8;
-  o->max_fit_points = 600;
+  o->max_fit_points = 0;
   o->ref_step_mm = 0.3;
   o->ab_depth_mm = 14.0;
   o->max_rot_rad = 8.0 * DEG;

@@ -53,6 +53,9 @@
 **            (default) has no bias from the wear shape's curvature h''; its
 **            bias is h'''' order, about -0.01 mm for a 1 mm crown bump of
 **            15 mm half-width at +-10 mm.
+**   windows  line_window_mm and gauge_window_mm, scaled by
+**            (sigma^2 ds / (0.2^2 0.38))^(1/7) clamped to [0.5, 1]
+**            (window_scale, doc/wear.md).
 **   W2       the same regression around the nominal gauge point; the
 **            fitted curve P(s) + h(s) n(s) is intersected with the W2
 **            line by bisection.
@@ -61,7 +64,9 @@
 **            equivalent kernel; a zone core is where |h~| > zone_k se, and
 **            a zone is its cores dilated by +-zone_window_mm of s (no sign
 **            test in the dilation: it would select noise of the zone's
-**            sign).  Loss = net line integral of F (raw, despiked points)
+**            sign).  Loss = net integral of F over s (quadrature of the
+**            despiked points' h, each run sorted by s; not the polyline's
+**            line integral, whose noise cross terms grow with density)
 **            over the loss zones, gain likewise over the gain zones, 0
 **            elsewhere.  Net integration is unbiased for int d (1 - kappa
 **            d / 2) ds over a zone (E h = -d); outside the zones nothing is
@@ -137,6 +142,7 @@ void rw_wear_opts_default(rw_wear_opts *o) {
   o->gauge_window_mm = DEF_GAUGE_WIN;
   o->line_degree = 2;
   o->zone_window_mm = DEF_ZONE_WIN;
+  o->adapt_windows = 1;
   o->zone_k = 3.0;
   o->max_points = 4096;
 }
@@ -504,7 +510,7 @@ enum { ZM_SIGN = 0, ZM_LOSS, ZM_GAIN, ZM_NONE };
 
 /* Line integral of F = h + kappa h^2/2 over the (s,h)-linear piece a -> b,
 ** split and sorted into the four sums. */
-static void integrate_piece(const rw_wear *w, mapped a, mapped b, acc *A, int zm) {
+static void integrate_piece(const rw_wear *w, mapped a, mapped b, acc *A, int zm, int chord) {
   if (zm == ZM_NONE) return;
   double ds = b.s - a.s, dh = b.h - a.h;
   if (ds == 0) return;
@@ -539,7 +545,7 @@ static void integrate_piece(const rw_wear *w, mapped a, mapped b, acc *A, int zm
     ** changes the line integral by -(1 + kappa h)^2 kappa ds^3 / 12 (the
     ** circular-segment area of a chord: the nominal's own chords give the
     ** exact l^3 kappa / 12 loss) */
-    double jh = 1.0 + kap * hm;
+    double jh = chord ? 1.0 + kap * hm : 0.0;
     F -= jh * jh * kap * dss * dss * dss / 12.0;
     int gauge = sm >= w->s_crown;
     /* loss or gain by the true mid-point of the piece */
@@ -681,7 +687,7 @@ static void walk(const rw_wear *w, const rw_pt2 *pts, size_t n, const rw_pt2 lin
               rw_pt2 x = {qp.y + u * (q.y - qp.y), qp.z + u * (q.z - qp.z)};
               b = map_pt(w, x, &hint);
             }
-            integrate_piece(w, a, b, A, ZM_SIGN);
+            integrate_piece(w, a, b, A, ZM_SIGN, 1);
             a = b;
           }
         }
@@ -799,6 +805,21 @@ static size_t collect(const rw_wear *w, const rw_pt2 *pts, size_t n, unsigned *n
     if (i > 0 && pt_d2(w->wraw[i - 1], w->wraw[i]) > gap2) run++;
     w->wrun[i] = run;
   }
+  /* order each run by s: noise along the surface swaps neighbours at dense
+  ** sampling, and every robust reading below treats h as a function of s
+  ** (insertion sort: the walk order is almost sorted, O(m) then) */
+  for (size_t i = 1; i < m; i++) {
+    mapped x = w->wm[i];
+    rw_pt2 q = w->wraw[i];
+    size_t j = i;
+    while (j > 0 && w->wrun[j - 1] == w->wrun[i] && w->wm[j - 1].s > x.s) {
+      w->wm[j] = w->wm[j - 1];
+      w->wraw[j] = w->wraw[j - 1];
+      j--;
+    }
+    w->wm[j] = x;
+    w->wraw[j] = q;
+  }
   return m;
 }
 
@@ -861,10 +882,10 @@ static int solve3(double A[3][3], double b[3], int n, double x[3]) {
 }
 
 /* Local robust polynomial of h(s) around s0 (module comment): coef[0..2]
-** of h(s) = c0 + c1 u + c2 u^2, u = (s - s0) / L.  Returns -1 when the
-** window holds fewer than two points on either side, when the nearest
-** points on the two sides lie in different runs (a gap across the line),
-** or the system is singular. */
+** of h(s) = c0 + c1 u + c2 u^2, u = (s - s0) / L.  Returns -1
+** when the window holds fewer than two points on either side, when the
+** nearest points on the two sides lie in different runs (a gap across the
+** line), or the system is singular. */
 static int locpoly(const rw_wear *w, size_t m, double s0, double L, double sigma,
                    double coef[3]) {
   const int np = w->o.line_degree + 1;
@@ -912,6 +933,28 @@ static int locpoly(const rw_wear *w, size_t m, double s0, double L, double sigma
   return 0;
 }
 
+/* Window scale of the design (module comment, "windows"): the defaults
+** line_window_mm / gauge_window_mm are the mean-square-error optimum for
+** noise REF_SIGMA at spacing REF_STEP (a 500-point recording-car profile,
+** tests/golden); for local quadratics the optimum half-width scales as
+** (sigma^2 ds)^(1/(2p+3)) = ^(1/7) (Fan & Gijbels 1996, sec. 3.2.3: bias
+** O(L^(p+1)), variance O(sigma^2 ds / L)), clamped to [0.5, 1]: sparser
+** or noisier data keep the default windows, since a wider window buys
+** scatter with bias, and bias is what per-km medians and trends keep. */
+#define REF_SIGMA 0.2
+#define REF_STEP 0.38
+static double window_scale(const rw_wear *w, size_t m, double sigma) {
+  if (!w->o.adapt_windows || !(sigma > 0) || m < 8) return 1.0;
+  size_t k = 0;
+  for (size_t i = 0; i + 1 < m; i++)
+    if (w->wrun[i] == w->wrun[i + 1]) w->wtmp[k++] = w->wm[i + 1].s - w->wm[i].s;
+  if (k < 4) return 1.0;
+  double ds = rw__select_k(w->wtmp, k, k / 2);
+  if (!(ds > 0)) return 1.0;
+  double f = pow(sigma * sigma * ds / (REF_SIGMA * REF_SIGMA * REF_STEP), 1.0 / 7.0);
+  return f < 0.5 ? 0.5 : (f > 1.0 ? 1.0 : f);
+}
+
 /* Nominal point and unit left normal at s, from the head copy. */
 static void head_eval(const rw_wear *w, double s, rw_pt2 *pt, rw_pt2 *nr) {
   double u = (s - w->s0) / HEAD_DS;
@@ -943,10 +986,10 @@ static double head_gauge_s(const rw_wear *w, double zg) {
 /* Robust W2 at height zg against the nominal gauge y yg: regression around
 ** the nominal crossing, then the crossing of the fitted curve with z = zg
 ** (bisection), re-centred once.  NAN when there is no support. */
-static double robust_w2(const rw_wear *w, size_t m, double zg, double yg, double sigma) {
+static double robust_w2(const rw_wear *w, size_t m, double zg, double yg, double sigma,
+                        double L) {
   double sc = head_gauge_s(w, zg);
   if (isnan(sc)) return NAN;
-  const double L = w->o.gauge_window_mm;
   double ycross = NAN;
   /* the window starts at the nominal gauge point; under deep gauge-corner
   ** wear the worn face crosses the W2 line farther along the profile: the
@@ -1071,40 +1114,30 @@ static void zone_smooth(const rw_wear *w, size_t m, double sigma) {
 
 static int zm_of(signed char lab) { return lab < 0 ? ZM_LOSS : (lab > 0 ? ZM_GAIN : ZM_NONE); }
 
-/* Integrate the raw kept polyline p -> q (points i, i+1 of one run) with
-** the zone bookings of its two ends, split at the middle when they differ. */
-static void robust_segment(const rw_wear *w, size_t i, acc *A, size_t *hint) {
-  rw_pt2 qp = w->wraw[i], q = w->wraw[i + 1];
+/* Integral over kept points i, i+1 of one run (sorted by s): h linear in s
+** between them, the half next to each point booked by that point's zone.
+** A quadrature of h over s, not the line integral along the measured
+** polyline: with noise both along and across the surface the polyline's
+** zig-zag adds cross terms e_s e_h whose variance grows with the point
+** density (sigma^2 sqrt(N / 2) for N points in a zone), while this sum has
+** the variance sigma^2 sum w_i^2 ~ sigma^2 ds L of a quadrature. */
+static void robust_segment(const rw_wear *w, size_t i, acc *A) {
+  mapped a = w->wm[i], b = w->wm[i + 1];
   int za = zm_of(w->wlab[i]), zb = zm_of(w->wlab[i + 1]);
   if (za == ZM_NONE && zb == ZM_NONE) return;
-  double l = sqrt(pt_d2(qp, q));
-  /* start the local closest-point walk at the foot of point i */
-  double hv = (w->wm[i].s - w->s0) / HEAD_DS;
-  *hint = hv <= 0 ? 0 : (hv >= (double)(w->m - 1) ? w->m - 1 : (size_t)hv);
-  int nsub = (int)ceil(l / SUB_STEP);
-  if (nsub < 2) nsub = 2;
-  if (nsub % 2) nsub++;
-  mapped a = w->wm[i];
-  for (int k = 1; k <= nsub; k++) {
-    mapped b;
-    if (k == nsub) {
-      b = w->wm[i + 1];
-    } else {
-      double u = (double)k / nsub;
-      rw_pt2 x = {qp.y + u * (q.y - qp.y), qp.z + u * (q.z - qp.z)};
-      b = map_pt(w, x, hint);
-    }
-    integrate_piece(w, a, b, A, k <= nsub / 2 ? za : zb);
-    a = b;
-  }
+  mapped mid = {0.5 * (a.s + b.s), 0.5 * (a.h + b.h)};
+  integrate_piece(w, a, mid, A, za, 0);
+  integrate_piece(w, mid, b, A, zb, 0);
 }
 
 static void robust_figures(const rw_wear *w, size_t m, double sigma, rw_rail_wear *out) {
   unsigned flags = 0;
   double c[3];
-  out->w1_mm = locpoly(w, m, w->s_crown, w->o.line_window_mm, sigma, c) ? NAN : -c[0];
+  double f = window_scale(w, m, sigma);
+  double Ll = f * w->o.line_window_mm, Lg = f * w->o.gauge_window_mm;
+  out->w1_mm = locpoly(w, m, w->s_crown, Ll, sigma, c) ? NAN : -c[0];
   if (isnan(out->w1_mm)) flags |= RW_WEAR_W1_MISSING;
-  out->w3_mm = locpoly(w, m, w->s_w3, w->o.gauge_window_mm, sigma, c) ? NAN : -c[0];
+  out->w3_mm = locpoly(w, m, w->s_w3, Lg, sigma, c) ? NAN : -c[0];
   if (isnan(out->w3_mm)) flags |= RW_WEAR_W3_MISSING;
   double zg = w->p_gauge.z, yg = w->p_gauge.y;
   if (w->o.w2_ref == RW_W2_REF_MEASURED_TOP) {
@@ -1112,13 +1145,12 @@ static void robust_figures(const rw_wear *w, size_t m, double sigma, rw_rail_wea
     yg = isnan(zg) ? NAN : head_gauge_y(w, zg);
   }
   out->w2_height_mm = zg;
-  out->w2_mm = isnan(yg) ? NAN : robust_w2(w, m, zg, yg, sigma);
+  out->w2_mm = isnan(yg) ? NAN : robust_w2(w, m, zg, yg, sigma, Lg);
   if (isnan(out->w2_mm)) flags |= RW_WEAR_W2_MISSING;
 
   zone_smooth(w, m, sigma);
   acc A;
   memset(&A, 0, sizeof A);
-  size_t hint = SIZE_MAX;
   double smin = DBL_MAX, smax = -DBL_MAX;
   for (size_t i = 0; i < m; i++) {
     if (w->wm[i].s < smin) smin = w->wm[i].s;
@@ -1127,7 +1159,7 @@ static void robust_figures(const rw_wear *w, size_t m, double sigma, rw_rail_wea
       if (w->wrun[i] != w->wrun[i + 1])
         add_gap(w, w->wm[i].s, w->wm[i + 1].s, &A);
       else
-        robust_segment(w, i, &A, &hint);
+        robust_segment(w, i, &A);
     }
   }
   if (smin > smax) {

@@ -922,27 +922,32 @@ fail:
   return rc;
 }
 
+/* Curve and transition length (km) within [a, b) turning left (radius > 0:
+** the right rail is the high one) and turning right; *high is the rail that
+** is high over the longer of the two (RW_SIDE_UNKNOWN when both are 0). */
 static rw_status high_rail_id(rw_store *st, int64_t tid, double a, double b, rw_side *high,
-                              rw_error *err) {
+                              double *right_high_km, double *left_high_km, rw_error *err) {
   *high = RW_SIDE_UNKNOWN;
+  double rh = 0, lh = 0;
   sqlite3_stmt *s = stmt(st, S_LAYOUT_OVERLAP, err);
   if (!s) return RW_EDB;
   sqlite3_bind_int64(s, 1, tid);
   sqlite3_bind_double(s, 2, a);
   sqlite3_bind_double(s, 3, b);
-  double best = 0;
   int rc;
   while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
     double s0 = sqlite3_column_double(s, 0), s1 = sqlite3_column_double(s, 1);
     double r = col_real(s, 2);
     double ov = fmin(s1, b) - fmax(s0, a);
-    if (ov > best && isfinite(r) && r != 0) {
-      best = ov;
-      *high = r > 0 ? RW_SIDE_RIGHT : RW_SIDE_LEFT;
+    if (ov > 0 && isfinite(r) && r != 0) {
+      if (r > 0) rh += ov; else lh += ov;
     }
   }
   sqlite3_reset(s);
   if (rc != SQLITE_DONE) return db_err(st, err, "layout query");
+  if (rh > 0 || lh > 0) *high = rh >= lh ? RW_SIDE_RIGHT : RW_SIDE_LEFT;
+  if (right_high_km) *right_high_km = rh;
+  if (left_high_km) *left_high_km = lh;
   return RW_OK;
 }
 
@@ -953,7 +958,7 @@ rw_status rw_store_high_rail(rw_store *st, const char *line, const char *track, 
   int64_t tid;
   rw_status rc = find_track(st, line, track, &tid, NULL, err);
   if (rc) return rc;
-  return high_rail_id(st, tid, km_a, km_b, high, err);
+  return high_rail_id(st, tid, km_a, km_b, high, NULL, NULL, err);
 }
 
 /* ---- campaigns and tonnage ------------------------------------------------ */
@@ -1337,7 +1342,7 @@ rw_status rw_store_km_query(rw_store *st, const rw_km_query *q, rw_km_cb cb, voi
         e->row.w3 = stat_of(x3, n3);
         e->row.area = stat_of(xa, na);
         if ((rc = high_rail_id(st, tid, e->row.km_start, e->row.km_end, &e->row.high_rail,
-                               err)))
+                               &e->row.right_high_km, &e->row.left_high_km, err)))
           break;
         i = j;
       }

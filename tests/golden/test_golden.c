@@ -4,7 +4,7 @@
 ** (tests/golden/golden_gen.h) with noise sigma 0.2 mm and 2 % outliers in a
 ** realistic sensor frame, straights, high and low rails (crown wear,
 ** gauge-corner and gauge-face wear, field-side flow), 54E1 heads seen from
-** the field-side under-head slope to the gauge-side web, at two densities:
+** the field-side under-head slope to the gauge-side web, at three densities:
 ** 500 points per profile (0.38 mm, a recording car) and 250 (0.76 mm, the
 ** fixtures/demo set).  Each profile is measured with the TRUE transform
 ** (estimator error alone) and after rw_fitter in `unworn` and `ab` mode
@@ -22,7 +22,11 @@
 ** the value measured when it was set) so that a regression fails; the gap
 ** and its cause are reported in doc/wear.md.
 **
+** A third set at 4,000 points (0.048 mm) asserts the bars themselves.
+**
 ** Environment: RW_GOLDEN_N (profiles per set, default 300),
+** RW_GOLDEN_NPTS=N adds a set at N points (printed, never asserted; seed
+** RW_GOLDEN_SEED, default 777),
 ** RW_GOLDEN_VERBOSE=1 lists the profiles with an area error above 6 mm^2,
 ** RW_GOLDEN_EST=point (point1) measures with the exact point reading
 ** (with smooth_mm = 1) instead, RW_GOLDEN_NOASSERT=1 only prints: these
@@ -208,7 +212,9 @@ static void golden_density(size_t npts, uint64_t seed, const limits L[NMODE]) {
            npts, np, (unsigned long long)seed, (double)(clock() - t0) / CLOCKS_PER_SEC);
   print_set(title, &R);
   /* the robust reading was used (noise 0.2 mm >> noise_floor_mm) */
-  for (int m = 0; m < NMODE; m++) check(&R, m, &L[m], npts > 300 ? "500 pts" : "250 pts");
+  char what[32];
+  snprintf(what, sizeof what, "%zu pts", npts);
+  for (int m = 0; m < NMODE; m++) check(&R, m, &L[m], what);
   free_set(&R);
   rw_nominal_close(nom);
 }
@@ -242,10 +248,42 @@ static void test_golden_250(void **st) {
   golden_density(250, 42, L);
 }
 
+/* 4,000 points per profile (0.048 mm): the density at which the scatter
+** of a single profile fits the bars; the bars B1..B3 themselves are
+** asserted (doc/wear.md, "Measured accuracy": at 500 points the noise
+** alone spreads W2 and the area beyond them, whatever the estimator). */
+static void test_golden_dense(void **st) {
+  (void)st;
+  static const limits L[NMODE] = {
+      /* true-xf: P90 W1 0.032, W2 0.042; area ok 1.00 */
+      {0.05, 0.05, 0.05, 0.90, 0.3},
+      /* unworn: P90 W1 0.034, W2 0.048; area ok 0.97 */
+      {0.05, 0.05, 0.05, 0.90, 0.3},
+      /* ab: 1.00 */
+      {0, 0, 0, 0.90, 0},
+  };
+  golden_density(4000, 777, L);
+}
+
+/* RW_GOLDEN_NPTS=N: one more set at N points per profile, printed only. */
+static void test_golden_env(void **st) {
+  (void)st;
+  const char *s = getenv("RW_GOLDEN_NPTS");
+  if (!s || atoi(s) < 50) {
+    skip();
+    return;
+  }
+  static const limits L[NMODE] = {{1e9, 1e9, 1e9, 0, 1e9}, {1e9, 1e9, 1e9, 0, 1e9}, {0, 0, 0, 0, 0}};
+  const char *sd = getenv("RW_GOLDEN_SEED");
+  golden_density((size_t)atoi(s), sd ? strtoull(sd, NULL, 10) : 777, L);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_golden_500),
       cmocka_unit_test(test_golden_250),
+      cmocka_unit_test(test_golden_dense),
+      cmocka_unit_test(test_golden_env),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }

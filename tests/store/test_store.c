@@ -675,6 +675,20 @@ static void test_km_query(void **state) {
   assert_near(r->w1.median, 1.5, 1e-12);
   assert_near(r->w1.p95, 1.95, 1e-12);
   assert_int_equal(r->high_rail, RW_SIDE_LEFT); /* 0.7 km of right-hand curve */
+  assert_near(r->left_high_km, 0.7, 1e-9);
+  assert_near(r->right_high_km, 0.0, 1e-12);
+  assert_near(k.r[0].right_high_km, 1.0, 1e-9); /* [2, 3): transition + curve */
+  assert_near(k.r[0].left_high_km, 0.0, 1e-12);
+
+  /* a 2 km bin [2, 4) holds curves of both hands: both lengths, the longer
+  ** hand (1.0 km turning left) names the high rail */
+  k.n = 0;
+  q = (rw_km_query){NULL, "1", RW_SIDE_LEFT, 2.0, "A", NAN, NAN};
+  assert_int_equal(rw_store_km_query(st, &q, collect_km, &k, &e), RW_OK);
+  assert_int_equal(k.n, 1);
+  assert_near(k.r[0].right_high_km, 1.0, 1e-9);
+  assert_near(k.r[0].left_high_km, 0.7, 1e-9);
+  assert_int_equal(k.r[0].high_rail, RW_SIDE_RIGHT);
 
   /* both rails, one campaign, 0.1 km bins */
   k.n = 0;
