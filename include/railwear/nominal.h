@@ -87,10 +87,11 @@ const rw_profile *rw_nominal_profile(const rw_nominal *n);
 void rw_nominal_eval(const rw_nominal *n, double s_mm, rw_pt2 *pt,
                      rw_pt2 *tangent, rw_pt2 *normal, double *curv_per_mm);
 
-/* A named point: position and arc length.  Returns RW_ENOTFOUND when the
+/* A named point: position (mm) and arc length (mm); pt or s_mm may be NULL.
+** Errors: RW_EINVAL (NULL handle, bad `which`), RW_ENOTFOUND when the
 ** point does not exist for this profile type (e.g. RW_NP_GAUGE on a wheel). */
 rw_status rw_nominal_point(const rw_nominal *n, rw_named_point which,
-                           rw_pt2 *pt, double *s_mm);
+                           rw_pt2 *pt, double *s_mm, rw_error *err);
 
 /* Head width (gauge-side y minus field-side y) at height z_mm (negative,
 ** below the crown).  Rails only; NAN outside the head. */
@@ -111,9 +112,10 @@ double rw_nominal_length_mm(const rw_nominal *n);
 /* Rails: arc-length range of the head surface, from the lower end of the
 ** field-side corner fillet (start of the field-side under-head slope) over
 ** the crown to the lower end of the gauge-side corner fillet; *s_field_mm <
-** *s_gauge_mm.  Either pointer may be NULL.  Returns RW_ENOTFOUND for wheels. */
+** *s_gauge_mm.  Either pointer may be NULL.  Errors: RW_EINVAL (NULL
+** handle), RW_ENOTFOUND for wheels. */
 rw_status rw_nominal_head_range(const rw_nominal *n, double *s_field_mm,
-                                double *s_gauge_mm);
+                                double *s_gauge_mm, rw_error *err);
 
 /* One primitive of the exact definition chain, in walking order. */
 typedef enum rw_nominal_segkind {

@@ -40,7 +40,7 @@ static void print_points_text(const rw_nominal *n) {
   for (int w = 0; w < RW_NP_COUNT; w++) {
     rw_pt2 p;
     double s;
-    if (rw_nominal_point(n, (rw_named_point)w, &p, &s) != RW_OK) continue;
+    if (rw_nominal_point(n, (rw_named_point)w, &p, &s, NULL) != RW_OK) continue;
     if (isnan(s))
       printf("%-11s %10.4f %10.4f %10s\n", np_names[w], p.y, p.z, "-");
     else
@@ -158,7 +158,7 @@ int rw_cmd_nominal(int argc, char **argv) {
     for (int w = 0; w < RW_NP_COUNT; w++) {
       rw_pt2 q;
       double s;
-      if (rw_nominal_point(n, (rw_named_point)w, &q, &s) != RW_OK) continue;
+      if (rw_nominal_point(n, (rw_named_point)w, &q, &s, NULL) != RW_OK) continue;
       printf("%s\n    \"%s\": {\"y_mm\": %.6f, \"z_mm\": %.6f", first ? "" : ",",
              np_names[w], q.y, q.z);
       if (!isnan(s)) printf(", \"s_mm\": %.6f", s);
@@ -195,7 +195,7 @@ int rw_cmd_nominal(int argc, char **argv) {
     for (int w = 0; w < RW_NP_COUNT; w++) {
       rw_pt2 q;
       double s;
-      if (rw_nominal_point(n, (rw_named_point)w, &q, &s) != RW_OK) continue;
+      if (rw_nominal_point(n, (rw_named_point)w, &q, &s, NULL) != RW_OK) continue;
       if (isnan(s))
         printf("%s,%.6f,%.6f,\n", np_names[w], q.y, q.z);
       else

@@ -95,8 +95,8 @@ static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
   rw_wear_point(wh, RW_NP_SLOPE70, &pg70, &sg70);
   rw_wear_point(wh, RW_NP_SLOPE45, &p45, &s45);
   rw_wear_point(wh, RW_NP_CROWN, &pc, &sc);
-  rw_nominal_point(nom, RW_NP_SLOPE5, &pg5, &sg5);
-  rw_nominal_point(nom, RW_NP_FIELD5, &pf5, &sf5);
+  rw_nominal_point(nom, RW_NP_SLOPE5, &pg5, &sg5, NULL);
+  rw_nominal_point(nom, RW_NP_FIELD5, &pf5, &sf5, NULL);
   rw_pt2 fi, fo, gi, go;
   normal_line(f, &v, nom, sf70, 22, 8, NULL, &fi, &fo);
   normal_line(f, &v, nom, sg70, 22, 8, NULL, &gi, &go);

@@ -272,8 +272,8 @@ rw_status rw_fitter_open(const rw_nominal *nom, const rw_fit_opts *o,
     return rw_seterr(err, RW_EINVAL, "rw_fitter_open: %s is a wheel profile, the fitter "
                      "aligns rails", rw_profile_type_name(t));
   rw_pt2 crown, gauge;
-  rw_status st = rw_nominal_point(nom, RW_NP_CROWN, &crown, NULL);
-  if (!st) st = rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL);
+  rw_status st = rw_nominal_point(nom, RW_NP_CROWN, &crown, NULL, NULL);
+  if (!st) st = rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL, NULL);
   if (st)
     return rw_seterr(err, st, "rw_fitter_open: nominal %s has no crown or gauge point",
                      rw_profile_type_name(t));

@@ -269,8 +269,8 @@ rw_status rw_wear_open(const rw_nominal *nom, const rw_wear_opts *opts,
   double len = rw_profile_length_mm(np);
 
   rw_pt2 centre;
-  rw_status st = rw_nominal_point(nom, RW_NP_CROWN, &w->p_crown, &w->s_crown);
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_CENTRE, &centre, NULL);
+  rw_status st = rw_nominal_point(nom, RW_NP_CROWN, &w->p_crown, &w->s_crown, NULL);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_CENTRE, &centre, NULL, NULL);
   if (st != RW_OK) {
     rw_wear_close(w);
     return rw_seterr(err, RW_ENOTFOUND, "rw_wear_open: nominal %s has no crown point",

@@ -876,9 +876,13 @@ const rw_profile *rw_nominal_profile(const rw_nominal *n) {
 double rw_nominal_length_mm(const rw_nominal *n) { return n ? n->length : 0.0; }
 
 rw_status rw_nominal_point(const rw_nominal *n, rw_named_point which,
-                           rw_pt2 *pt, double *s_mm) {
-  if (!n || (int)which < 0 || which >= RW_NP_COUNT) return RW_EINVAL;
-  if (!(n->np_have & (1u << which))) return RW_ENOTFOUND;
+                           rw_pt2 *pt, double *s_mm, rw_error *err) {
+  if (!n) return rw_seterr(err, RW_EINVAL, "rw_nominal_point: NULL handle");
+  if ((int)which < 0 || which >= RW_NP_COUNT)
+    return rw_seterr(err, RW_EINVAL, "rw_nominal_point: no named point %d", (int)which);
+  if (!(n->np_have & (1u << which)))
+    return rw_seterr(err, RW_ENOTFOUND, "rw_nominal_point: %s has no named point %d",
+                     rw_profile_type_name(n->type), (int)which);
   if (pt) *pt = n->np[which];
   if (s_mm) *s_mm = n->np_s[which];
   return RW_OK;
@@ -894,9 +898,11 @@ double rw_nominal_head_width_mm(const rw_nominal *n, double z_mm) {
 }
 
 rw_status rw_nominal_head_range(const rw_nominal *n, double *s_field_mm,
-                                double *s_gauge_mm) {
-  if (!n) return RW_EINVAL;
-  if (rw_profile_type_is_wheel(n->type)) return RW_ENOTFOUND;
+                                double *s_gauge_mm, rw_error *err) {
+  if (!n) return rw_seterr(err, RW_EINVAL, "rw_nominal_head_range: NULL handle");
+  if (rw_profile_type_is_wheel(n->type))
+    return rw_seterr(err, RW_ENOTFOUND, "rw_nominal_head_range: %s is a wheel",
+                     rw_profile_type_name(n->type));
   if (s_field_mm) *s_field_mm = n->s_head0;
   if (s_gauge_mm) *s_gauge_mm = n->s_head1;
   return RW_OK;

@@ -148,11 +148,11 @@ rw_status rw_synth_head_open(const rw_nominal *nom, const rw_synth_law *law,
   else
     rw_synth_law_default(&h->law);
   rw_status st = RW_OK;
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_CROWN, NULL, &h->s_crown);
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_SLOPE45, NULL, &h->s_g45);
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_SLOPE70, NULL, &h->s_g70);
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_FIELD70, NULL, &h->s_f70);
-  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_GAUGE, &h->p_gauge, &h->s_gauge);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_CROWN, NULL, &h->s_crown, NULL);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_SLOPE45, NULL, &h->s_g45, NULL);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_SLOPE70, NULL, &h->s_g70, NULL);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_FIELD70, NULL, &h->s_f70, NULL);
+  if (st == RW_OK) st = rw_nominal_point(nom, RW_NP_GAUGE, &h->p_gauge, &h->s_gauge, NULL);
   if (st == RW_OK && field_slope(nom, h->s_crown, 45 * DEG, &h->s_f45)) st = RW_ENOTFOUND;
   /* what a recording car's lasers see: the head down to the field-side
   ** under-head slope and, on the gauge side, down into the web, so that

@@ -62,8 +62,8 @@ static inline size_t srail_make(const rw_nominal *nom, const srail_spec *sp,
   srail_rng r = {sp->seed ? sp->seed : 88172645463325252ULL};
   double s_c;
   rw_pt2 crown, gauge;
-  rw_nominal_point(nom, RW_NP_CROWN, &crown, &s_c);
-  rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL);
+  rw_nominal_point(nom, RW_NP_CROWN, &crown, &s_c, NULL);
+  rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL, NULL);
   size_t nout = 0;
   for (size_t i = 0; i < sp->n; i++) {
     double s = s_c - sp->half_arc_mm + 2.0 * sp->half_arc_mm * (double)i / (double)(sp->n - 1);

@@ -23,8 +23,8 @@ typedef struct fit_err {
 static fit_err transform_error(const rw_nominal *nom, rw_xform2 xf, rw_xform2 m) {
   rw_xform2 e = rw_xform2_compose(xf, m);
   rw_pt2 c, g;
-  rw_nominal_point(nom, RW_NP_CROWN, &c, NULL);
-  rw_nominal_point(nom, RW_NP_GAUGE, &g, NULL);
+  rw_nominal_point(nom, RW_NP_CROWN, &c, NULL, NULL);
+  rw_nominal_point(nom, RW_NP_GAUGE, &g, NULL, NULL);
   rw_pt2 c2 = rw_xform2_apply(e, c), g2 = rw_xform2_apply(e, g);
   fit_err r = {c2.y - c.y, c2.z - c.z, g2.y - g.y, g2.z - g.z, e.theta_rad};
   return r;

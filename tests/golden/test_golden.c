@@ -74,8 +74,8 @@ static void run_set(const rw_nominal *nom, size_t npts, int nprof, uint64_t seed
   }
   rw_pt2 *pts = malloc(npts * sizeof *pts), *al = malloc(npts * sizeof *al);
   rw_pt2 crown, gauge;
-  assert_int_equal(rw_nominal_point(nom, RW_NP_CROWN, &crown, NULL), RW_OK);
-  assert_int_equal(rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL), RW_OK);
+  assert_int_equal(rw_nominal_point(nom, RW_NP_CROWN, &crown, NULL, NULL), RW_OK);
+  assert_int_equal(rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL, NULL), RW_OK);
   for (int k = 0; k < nprof; k++) {
     gg_case c;
     assert_int_equal(gg_make(h, seed, k, npts, 0.2, 0.02, &c, pts), 0);

@@ -31,7 +31,7 @@ static rw_wear *open_wear(const rw_nominal *n, const rw_wear_opts *o) {
 
 static double s_of(const rw_nominal *n, rw_named_point p) {
   double s;
-  assert_int_equal(rw_nominal_point(n, p, NULL, &s), RW_OK);
+  assert_int_equal(rw_nominal_point(n, p, NULL, &s, NULL), RW_OK);
   return s;
 }
 
@@ -266,7 +266,7 @@ static void test_gauge_corner_bumps(void **st) {
     if (offset_pt(n, b, 2, mid).z > -14.0) lo = mid; else hi = mid;
   }
   rw_pt2 g;
-  rw_nominal_point(n, RW_NP_GAUGE, &g, NULL);
+  rw_nominal_point(n, RW_NP_GAUGE, &g, NULL, NULL);
   double w2 = g.y - offset_pt(n, b, 2, 0.5 * (lo + hi)).y;
   assert_true(w2 > 1.4);
   /* the bump bends the offset curve to kappa ~ 1/13 + D pi^2 / (2 w^2)

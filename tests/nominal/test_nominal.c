@@ -15,6 +15,7 @@
 **   - analytic geometry (tangency, radii, curvature by finite differences).
 */
 #include <math.h>
+#include <string.h>
 #include <sys/wait.h>
 
 #include "railwear/nominal.h"
@@ -77,8 +78,8 @@ static void test_errors(void **st) {
   rw_nominal_close(NULL); /* no-op */
 
   n = open_nom(RW_PTYPE_60E1, 0);
-  assert_int_equal(rw_nominal_point(n, RW_NP_TAPE, NULL, NULL), RW_ENOTFOUND);
-  assert_int_equal(rw_nominal_point(n, RW_NP_FLANGE_TIP, NULL, NULL), RW_ENOTFOUND);
+  assert_int_equal(rw_nominal_point(n, RW_NP_TAPE, NULL, NULL, NULL), RW_ENOTFOUND);
+  assert_int_equal(rw_nominal_point(n, RW_NP_FLANGE_TIP, NULL, NULL, NULL), RW_ENOTFOUND);
   assert_true(isnan(rw_nominal_head_width_mm(n, 1.0)));
   assert_true(isnan(rw_nominal_head_width_mm(n, -60.0)));
   rw_nominal_segment sg;
@@ -86,10 +87,14 @@ static void test_errors(void **st) {
   rw_nominal_close(n);
 
   n = open_nom(RW_PTYPE_S1002, 0);
-  assert_int_equal(rw_nominal_point(n, RW_NP_GAUGE, NULL, NULL), RW_ENOTFOUND);
-  assert_int_equal(rw_nominal_point(n, RW_NP_CROWN, NULL, NULL), RW_ENOTFOUND);
+  assert_int_equal(rw_nominal_point(n, RW_NP_GAUGE, NULL, NULL, &e), RW_ENOTFOUND);
+  assert_non_null(strstr(e.msg, "S1002"));
+  assert_int_equal(rw_nominal_point(n, RW_NP_CROWN, NULL, NULL, NULL), RW_ENOTFOUND);
+  assert_int_equal(rw_nominal_point(n, RW_NP_COUNT, NULL, NULL, &e), RW_EINVAL);
+  assert_int_equal(rw_nominal_point(NULL, RW_NP_CROWN, NULL, NULL, &e), RW_EINVAL);
   assert_true(isnan(rw_nominal_head_width_mm(n, -10.0)));
-  assert_int_equal(rw_nominal_head_range(n, NULL, NULL), RW_ENOTFOUND);
+  assert_int_equal(rw_nominal_head_range(n, NULL, NULL, &e), RW_ENOTFOUND);
+  assert_non_null(strstr(e.msg, "wheel"));
   rw_nominal_close(n);
 }
 
@@ -217,21 +222,21 @@ static void test_named_points(void **st) {
     const rw_profile *p = rw_nominal_profile(n);
     rw_pt2 q;
     double s;
-    assert_int_equal(rw_nominal_point(n, RW_NP_CROWN, &q, &s), RW_OK);
+    assert_int_equal(rw_nominal_point(n, RW_NP_CROWN, &q, &s, NULL), RW_OK);
     assert_near(q.y, 0, 1e-12);
     assert_near(q.z, 0, 1e-12);
     rw_pt2 pc;
     rw_profile_eval(p, s, &pc, NULL, NULL);
     assert_near(pc.y, 0, 1e-3);
     assert_near(pc.z, 0, 1e-6);
-    assert_int_equal(rw_nominal_point(n, RW_NP_CENTRE, &q, NULL), RW_OK);
+    assert_int_equal(rw_nominal_point(n, RW_NP_CENTRE, &q, NULL, NULL), RW_OK);
     assert_near(q.y, 0, 1e-12);
     assert_near(q.z, -300, 1e-12);
-    assert_int_equal(rw_nominal_point(n, RW_NP_GAUGE, &q, &s), RW_OK);
+    assert_int_equal(rw_nominal_point(n, RW_NP_GAUGE, &q, &s, NULL), RW_OK);
     assert_near(q.z, -14.0, 1e-9);
     assert_near(q.y, r == 0 ? 71.963 / 2 : 69.989 / 2, 0.0004);
     for (int k = 0; k < 3; k++) {
-      assert_int_equal(rw_nominal_point(n, w[k], &q, &s), RW_OK);
+      assert_int_equal(rw_nominal_point(n, w[k], &q, &s, NULL), RW_OK);
       assert_near(q.y, ref[r][k][0], 6e-4);
       assert_near(q.z, ref[r][k][1], 6e-4);
       /* slope of the sampled polyline's segment at s: within half the
@@ -242,11 +247,11 @@ static void test_named_points(void **st) {
       assert_near(atan2(-t.z, t.y) * 180 / M_PI, deg[k], 1e-9);
     }
     rw_pt2 g5, g70, f5, f70;
-    rw_nominal_point(n, RW_NP_SLOPE5, &g5, NULL);
-    rw_nominal_point(n, RW_NP_SLOPE70, &g70, NULL);
-    assert_int_equal(rw_nominal_point(n, RW_NP_FIELD5, &f5, &s), RW_OK);
+    rw_nominal_point(n, RW_NP_SLOPE5, &g5, NULL, NULL);
+    rw_nominal_point(n, RW_NP_SLOPE70, &g70, NULL, NULL);
+    assert_int_equal(rw_nominal_point(n, RW_NP_FIELD5, &f5, &s, NULL), RW_OK);
     assert_near(rw_profile_slope_rad(p, s) * 180 / M_PI, 5, 0.12);
-    assert_int_equal(rw_nominal_point(n, RW_NP_FIELD70, &f70, &s), RW_OK);
+    assert_int_equal(rw_nominal_point(n, RW_NP_FIELD70, &f70, &s, NULL), RW_OK);
     assert_near(rw_profile_slope_rad(p, s) * 180 / M_PI, 70, 0.12);
     assert_near(f5.y, -g5.y, 1e-9);
     assert_near(f5.z, g5.z, 1e-9);
@@ -362,14 +367,14 @@ static void test_eval_and_sampling(void **st) {
   const rw_profile *p = rw_nominal_profile(n);
   assert_true(rw_profile_count(p) < 1000);
   double s, kap;
-  rw_nominal_point(n, RW_NP_CROWN, NULL, &s);
+  rw_nominal_point(n, RW_NP_CROWN, NULL, &s, NULL);
   rw_nominal_eval(n, s, NULL, NULL, NULL, &kap);
   assert_near(kap, 1.0 / 300, 1e-15);
-  rw_nominal_point(n, RW_NP_GAUGE, NULL, &s);
+  rw_nominal_point(n, RW_NP_GAUGE, NULL, &s, NULL);
   rw_nominal_eval(n, s, NULL, NULL, NULL, &kap);
   assert_near(kap, 1.0 / 13, 1e-15);
   double s0, s1;
-  assert_int_equal(rw_nominal_head_range(n, &s0, &s1), RW_OK);
+  assert_int_equal(rw_nominal_head_range(n, &s0, &s1, NULL), RW_OK);
   rw_pt2 a, b;
   rw_nominal_eval(n, s0, &a, NULL, NULL, NULL);
   rw_nominal_eval(n, s1, &b, NULL, NULL, NULL);
@@ -440,13 +445,13 @@ static void test_s1002_measures(void **st) {
   /* named points */
   rw_pt2 pt;
   double s;
-  assert_int_equal(rw_nominal_point(n, RW_NP_TAPE, &pt, &s), RW_OK);
+  assert_int_equal(rw_nominal_point(n, RW_NP_TAPE, &pt, &s, NULL), RW_OK);
   assert_near(pt.y, 0, 1e-9);
   assert_near(pt.z, 0, 1e-9);
   rw_pt2 e;
   rw_profile_eval(p, s, &e, NULL, NULL);
   assert_near(e.y, 0, 0.01);
-  assert_int_equal(rw_nominal_point(n, RW_NP_FLANGE_TIP, &pt, &s), RW_OK);
+  assert_int_equal(rw_nominal_point(n, RW_NP_FLANGE_TIP, &pt, &s, NULL), RW_OK);
   assert_near(pt.y, 55.0, 1e-9);
   assert_near(pt.z, -28.0, 1e-9);
   assert_near(ytip, 55.0, 0.05);

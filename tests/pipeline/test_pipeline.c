@@ -34,8 +34,8 @@ static void write_campaign(const char *path, const char *campaign, int nkm, int 
   rw_nominal *nom;
   assert_int_equal(rw_nominal_open(RW_PTYPE_54E1, 0, &nom, NULL), RW_OK);
   double sf, sg, sc;
-  assert_int_equal(rw_nominal_head_range(nom, &sf, &sg), RW_OK);
-  assert_int_equal(rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc), RW_OK);
+  assert_int_equal(rw_nominal_head_range(nom, &sf, &sg, NULL), RW_OK);
+  assert_int_equal(rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc, NULL), RW_OK);
   sf -= 25, sg += 25; /* the under-head and a little web, as a laser sees them */
   rw_runcsv_header h = {.campaign = campaign, .date = "2025-05-01", .line = "T", .track = "1",
                         .frame = "sensor", .rail_type = "54E1", .units = "mm"};
@@ -121,7 +121,7 @@ static double true_area(void) {
   rw_nominal *nom;
   rw_nominal_open(RW_PTYPE_54E1, 0, &nom, NULL);
   double sc;
-  rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc);
+  rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc, NULL);
   double a = 0, ds = 0.001;
   for (double s = sc - HALF_MM; s < sc + HALF_MM; s += ds) {
     double k, d = depth(s + ds / 2, sc);

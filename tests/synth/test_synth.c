@@ -41,7 +41,7 @@ static rw_nominal *open_nom(rw_profile_type t) {
 static void chain(const rw_nominal *n, double *crown_end, double *r13_0, double *r13_1) {
   size_t k = rw_nominal_segment_count(n);
   double sc;
-  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc);
+  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc, NULL);
   for (size_t i = 0; i < k; i++) {
     rw_nominal_segment g;
     rw_nominal_segment_get(n, i, &g, NULL);
@@ -95,13 +95,13 @@ static void test_truth_top_wear(void **st) {
   sh.face_mm = 0;
   assert_int_equal(rw_synth_head_truth(h, &sh, &t, NULL), RW_OK);
   double s45, sc;
-  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45);
-  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc);
+  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45, NULL);
+  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc, NULL);
   double wc = law.corner_halfwidth_mm, x0 = a - s45; /* R80 -> R13 break */
   assert_true(x0 > -wc && x0 < 0);
   /* the region ends at the 70-degree normal, inside the bump */
   double s70;
-  rw_nominal_point(n, RW_NP_SLOPE70, NULL, &s70);
+  rw_nominal_point(n, RW_NP_SLOPE70, NULL, &s70, NULL);
   double x1 = s70 - s45;
   assert_true(x1 > 0 && x1 < wc && s70 < b);
   double ag = bump_area(sh.corner_mm, wc, 1 / 80.0, -wc, x0) +
@@ -236,9 +236,9 @@ static rw_pt2 expected_pt(const rw_nominal *n, const trow *t, double s) {
   rw_synth_law law;
   rw_synth_law_default(&law);
   double sc, s45, sg;
-  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc);
-  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45);
-  rw_nominal_point(n, RW_NP_GAUGE, NULL, &sg);
+  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc, NULL);
+  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45, NULL);
+  rw_nominal_point(n, RW_NP_GAUGE, NULL, &sg, NULL);
   double c[4] = {sc, s45, sg, 2 * sc - s45};
   double w[4] = {law.top_halfwidth_mm, law.corner_halfwidth_mm, law.face_halfwidth_mm,
                  law.flow_halfwidth_mm};
@@ -556,11 +556,11 @@ static void test_truth_heavy_wear(void **st) {
   if (rw_synth_head_truth(h, &sh, &t, &e) != RW_OK) fail_msg("truth: %s", e.msg);
   double sc, s45, sg, s70, sf70, s0, s1;
   rw_pt2 pg;
-  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc);
-  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45);
-  rw_nominal_point(n, RW_NP_GAUGE, &pg, &sg);
-  rw_nominal_point(n, RW_NP_SLOPE70, NULL, &s70);
-  rw_nominal_point(n, RW_NP_FIELD70, NULL, &sf70);
+  rw_nominal_point(n, RW_NP_CROWN, NULL, &sc, NULL);
+  rw_nominal_point(n, RW_NP_SLOPE45, NULL, &s45, NULL);
+  rw_nominal_point(n, RW_NP_GAUGE, &pg, &sg, NULL);
+  rw_nominal_point(n, RW_NP_SLOPE70, NULL, &s70, NULL);
+  rw_nominal_point(n, RW_NP_FIELD70, NULL, &sf70, NULL);
   rw_synth_head_range(h, &s0, &s1);
   trow tr;
   memset(&tr, 0, sizeof tr);

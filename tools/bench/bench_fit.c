@@ -116,8 +116,8 @@ int main(int argc, char **argv) {
   double mw1max = 0, mw2max = 0, aemax = -1e9, aemin = 1e9, aesum = 0;
   size_t good = 0, icp = 0, iters = 0, rounds = 0, area_ok = 0, nw = 0;
   rw_pt2 c, gp;
-  rw_nominal_point(nom, RW_NP_CROWN, &c, NULL);
-  rw_nominal_point(nom, RW_NP_GAUGE, &gp, NULL);
+  rw_nominal_point(nom, RW_NP_CROWN, &c, NULL, NULL);
+  rw_nominal_point(nom, RW_NP_GAUGE, &gp, NULL, NULL);
   double t0 = now_s(), c0 = cpu_s();
   for (size_t i = 0; i < N; i++) {
     rw_fit_result res;

@@ -33,7 +33,7 @@ int main(void) {
   rw_wear *w;
   if (rw_nominal_open(RW_PTYPE_54E1, 0, &nom, NULL) || rw_wear_open(nom, NULL, &w, NULL)) return 1;
   double sc, s45;
-  rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc);
+  rw_nominal_point(nom, RW_NP_CROWN, NULL, &sc, NULL);
   rw_wear_point(w, RW_NP_SLOPE45, NULL, &s45);
   enum { N = 500 };
   rw_pt2 clean[N], noisy[N];

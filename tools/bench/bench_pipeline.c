@@ -54,7 +54,7 @@ int main(int argc, char **argv) {
   if (rw_nominal_open(RW_PTYPE_54E1, 0, &nom, &err)) { fprintf(stderr, "%s\n", err.msg); return 1; }
   /* what a recording car's laser sees: the head and the upper web */
   double sf, sg;
-  rw_nominal_head_range(nom, &sf, &sg);
+  rw_nominal_head_range(nom, &sf, &sg, NULL);
   sf -= 25, sg += 25;
   rw_runcsv_header h = {.campaign = "BENCH", .date = "2026-01-01", .line = "B", .track = "1",
                         .frame = "sensor", .rail_type = "54E1", .units = "mm"};
