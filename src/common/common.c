@@ -1,4 +1,5 @@
 /* railwear: status codes and error messages (include/railwear/common.h). */
+#include <ctype.h>
 #include "railwear/common.h"
 #include "rw_util.h"
 
@@ -75,4 +76,25 @@ double rw__select_k(double *v, size_t n, size_t k) {
       break;
   }
   return v[k];
+}
+
+char *rw__trim(char *s) {
+  while (isspace((unsigned char)*s)) s++;
+  char *e = s + strlen(s);
+  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
+  return s;
+}
+
+int rw__split(char *s, char sep, char **fld, int max) {
+  int nf = 0;
+  char *p = s;
+  while (nf < max) {
+    fld[nf++] = p;
+    char *c = strchr(p, sep);
+    if (!c || nf == max) break;
+    *c = '\0';
+    p = c + 1;
+  }
+  for (int i = 0; i < nf; i++) fld[i] = rw__trim(fld[i]);
+  return nf;
 }

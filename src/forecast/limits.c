@@ -25,6 +25,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "common/rw_util.h"
 #include "railwear/forecast.h"
 
 typedef struct lim_row {
@@ -104,13 +105,6 @@ rw_status rw_limits_open_default(int paper001_trigger, rw_limits **out, rw_error
   return RW_OK;
 }
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
-
 static int parse_num(const char *s, double *v, int allow_empty) {
   if (!*s) {
     if (!allow_empty) return -1;
@@ -162,19 +156,10 @@ rw_status rw_limits_open_file(const char *path, rw_limits **out, rw_error *err) 
     ln++;
     char *h = strchr(line, '#');
     if (h) *h = '\0';
-    char *s = trim(line);
+    char *s = rw__trim(line);
     if (!*s) continue;
     char *fld[8];
-    int nf = 0;
-    char *p = s;
-    while (nf < 8) {
-      fld[nf++] = p;
-      char *c = strchr(p, ',');
-      if (!c) break;
-      *c = '\0';
-      p = c + 1;
-    }
-    for (int i = 0; i < nf; i++) fld[i] = trim(fld[i]);
+    int nf = rw__split(s, ',', fld, 8);
     if (!strcasecmp(fld[0], "rail_type")) continue; /* header */
     if (nf < 6 || nf > 7) {
       st = rw_seterr(err, RW_EPARSE, "%s:%ld: expected 6 or 7 fields, got %d", path, ln, nf);

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "common/rw_util.h"
 #include "railwear/forecast.h"
 
 rw_status rw_fc_segments_blocks(double km_min, double km_max, double block_km,
@@ -38,13 +39,6 @@ rw_status rw_fc_segments_blocks(double km_min, double km_max, double block_km,
   return RW_OK;
 }
 
-static char *trim(char *s) {
-  while (isspace((unsigned char)*s)) s++;
-  char *e = s + strlen(s);
-  while (e > s && isspace((unsigned char)e[-1])) *--e = '\0';
-  return s;
-}
-
 rw_status rw_fc_segments_layout(const char *path, rw_segment *out, size_t cap, size_t *n,
                                 rw_error *err) {
   if (!path || !n) return rw_seterr(err, RW_EINVAL, "rw_fc_segments_layout: NULL argument");
@@ -57,25 +51,16 @@ rw_status rw_fc_segments_layout(const char *path, rw_segment *out, size_t cap, s
   rw_status st = RW_OK;
   while (fgets(line, sizeof line, fp)) {
     ln++;
-    char *s = trim(line);
+    char *s = rw__trim(line);
     if (!*s || *s == '#') continue;
     if (!strncmp(s, "km_start", 8)) continue; /* header */
     char *f[6];
-    int nf = 0;
-    char *p = s;
-    while (nf < 6) {
-      f[nf++] = p;
-      char *c = strchr(p, ',');
-      if (!c) break;
-      *c = '\0';
-      p = c + 1;
-    }
+    int nf = rw__split(s, ',', f, 6);
     if (nf != 5) {
       st = rw_seterr(err, RW_EPARSE, "%s:%ld: expected 5 fields (km_start,km_end,kind,radius_m,"
                      "cant_mm), got %d", path, ln, nf);
       break;
     }
-    for (int i = 0; i < nf; i++) f[i] = trim(f[i]);
     char *e0, *e1;
     double a = strtod(f[0], &e0), b = strtod(f[1], &e1);
     if (*e0 || *e1 || !*f[0] || !*f[1] || !(b > a)) {

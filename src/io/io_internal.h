@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <xxhash.h>
 
+#include "common/rw_util.h"
 #include "railwear/io.h"
 
 /* Chunked line reader: bounded memory, hashes every byte it reads. */
@@ -45,8 +46,7 @@ void rw__lr_close(rw__lr *r);
 ** so that the caller can report RW_ERANGE. */
 double rw__parse_double(const char *s, const char **end);
 
-/* Trim blanks in place; returns the start. */
-char *rw__trim(char *s);
+/* rw__trim (blanks, tabs, CR, LF) is in common/rw_util.h. */
 /* Case-insensitive equality. */
 int rw__ieq(const char *a, const char *b);
 /* Copy at most cap-1 bytes and terminate. */

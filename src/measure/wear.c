@@ -711,12 +711,11 @@ static void walk(const rw_wear *w, const rw_pt2 *pts, size_t n, const rw_pt2 lin
   }
 }
 
-/* Smoothing (smooth_mm > 0): the kept points' normal distances h are
-** averaged over +-smooth_mm of nominal arc length within each run without
-** gaps, and the points rebuilt as P(s) + h n(s) on the head copy.  Writes
-** the smoothed points to out[] (workspace, n <= max_points) and returns their count. */
-static size_t smooth_points(const rw_wear *w, const rw_pt2 *pts, size_t n, mapped *mp,
-                            rw_pt2 *raw, rw_pt2 *out, unsigned *n_spikes) {
+/* The points of pts[0..n-1] that are not spikes, in input order: normal
+** coordinates to mp[], the points themselves to raw[]; returns their count
+** and the number skipped in *n_spikes. */
+static size_t despike_map(const rw_wear *w, const rw_pt2 *pts, size_t n, mapped *mp,
+                          rw_pt2 *raw, unsigned *n_spikes) {
   ring r;
   for (int k = 0; k < RING; k++) r.idx[k] = SIZE_MAX;
   r.hint = SIZE_MAX;
@@ -732,6 +731,16 @@ static size_t smooth_points(const rw_wear *w, const rw_pt2 *pts, size_t n, mappe
     m++;
   }
   *n_spikes = spikes;
+  return m;
+}
+
+/* Smoothing (smooth_mm > 0): the kept points' normal distances h are
+** averaged over +-smooth_mm of nominal arc length within each run without
+** gaps, and the points rebuilt as P(s) + h n(s) on the head copy.  Writes
+** the smoothed points to out[] (workspace, n <= max_points) and returns their count. */
+static size_t smooth_points(const rw_wear *w, const rw_pt2 *pts, size_t n, mapped *mp,
+                            rw_pt2 *raw, rw_pt2 *out, unsigned *n_spikes) {
+  size_t m = despike_map(w, pts, n, mp, raw, n_spikes);
   double gap2 = w->o.max_gap_mm * w->o.max_gap_mm, half = w->o.smooth_mm;
   double s_end = w->s0 + HEAD_DS * (double)(w->m - 1);
   size_t run0 = 0;
@@ -775,21 +784,7 @@ static double line_fig(const acc *A, int k, unsigned *flags, unsigned flag) {
 /* Kept (despiked) points in normal coordinates, in walking order field ->
 ** gauge, with the index of their run without gaps.  Returns the count. */
 static size_t collect(const rw_wear *w, const rw_pt2 *pts, size_t n, unsigned *n_spikes) {
-  ring r;
-  for (int k = 0; k < RING; k++) r.idx[k] = SIZE_MAX;
-  r.hint = SIZE_MAX;
-  size_t m = 0;
-  unsigned spikes = 0;
-  for (size_t i = 0; i < n; i++) {
-    if (is_spike(w, &r, pts, n, i, 1)) {
-      spikes++;
-      continue;
-    }
-    w->wm[m] = ring_get(w, &r, pts, i);
-    w->wraw[m] = pts[i];
-    m++;
-  }
-  *n_spikes = spikes;
+  size_t m = despike_map(w, pts, n, w->wm, w->wraw, n_spikes);
   if (m >= 2 && w->wm[m - 1].s < w->wm[0].s) /* reversed profile */
     for (size_t i = 0; i < m / 2; i++) {
       mapped t = w->wm[i];
