@@ -1,0 +1,199 @@
+/*
+** End-to-end accuracy of the main job against the construction truth
+** (issue 2's bars; doc/wear.md, "Measured accuracy"): rw_synth_run writes a
+** recording-car campaign (noise sigma 0.2 mm, 2 % outliers, sensor frame,
+** straights, transitions, the R 1500 curve, both rails) and its truth file;
+** rw_pipeline_import reads, fits (`unworn`), measures and stores it (about
+** 300 profiles); the
+** stored figures are read back from SQLite and compared with truth-1.csv,
+** profile by profile.  Two densities:
+**   4,000 points per profile (0.048 mm): the bars themselves, W1 and W2
+**         P90 |error| <= 0.05 mm, |bias| <= 0.05 mm, total area within
+**         max(1 mm^2, 2 %) for >= 90 % of the profiles;
+**   500 points (0.38 mm): the bias part (|mean| <= 0.03 mm, area bias
+**         <= 0.5 mm^2) and the measured scatter plus about 10 %, so that a
+**         regression fails (values in the comments).
+*/
+#include <math.h>
+#include <sqlite3.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "railwear/pipeline.h"
+#include "railwear/store.h"
+#include "railwear/synth.h"
+#include "rwtest.h"
+
+enum { MAXP = 4096, NFIG = 3 }; /* W1, W2, area_total */
+
+typedef struct truth_row {
+  double km;
+  int rail; /* 1 left, 2 right (the store's encoding) */
+  double fig[NFIG];
+} truth_row;
+
+/* Column index of name in the comma-separated header h (-1 if none). */
+static int col_of(char *h, const char *name) {
+  int k = 0;
+  for (char *t = strtok(h, ",\n"); t; t = strtok(NULL, ",\n"), k++)
+    if (!strcmp(t, name)) return k;
+  return -1;
+}
+
+static size_t read_truth(const char *path, truth_row *rows, size_t cap) {
+  FILE *f = fopen(path, "r");
+  if (!f) fail_msg("cannot open %s", path);
+  char line[4096];
+  int c_km = -1, c_rail = -1, c_fig[NFIG] = {-1, -1, -1};
+  size_t n = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    if (c_km < 0) { /* header */
+      static const char *names[NFIG] = {"w1_mm", "w2_mm", "area_total_mm2"};
+      char tmp[4096];
+      strcpy(tmp, line), c_km = col_of(tmp, "km");
+      strcpy(tmp, line), c_rail = col_of(tmp, "rail");
+      for (int j = 0; j < NFIG; j++) strcpy(tmp, line), c_fig[j] = col_of(tmp, names[j]);
+      assert_true(c_km >= 0 && c_rail >= 0 && c_fig[0] >= 0 && c_fig[1] >= 0 && c_fig[2] >= 0);
+      continue;
+    }
+    assert_true(n < cap);
+    truth_row *r = &rows[n++];
+    int k = 0;
+    for (char *t = strtok(line, ",\n"); t; t = strtok(NULL, ",\n"), k++) {
+      if (k == c_km) r->km = atof(t);
+      if (k == c_rail) r->rail = strcmp(t, "left") ? 2 : 1;
+      for (int j = 0; j < NFIG; j++)
+        if (k == c_fig[j]) r->fig[j] = !strcmp(t, "nan") ? NAN : atof(t);
+    }
+  }
+  fclose(f);
+  return n;
+}
+
+static int cmp_dbl(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+
+typedef struct acc_result {
+  size_t n[NFIG];
+  double mean[NFIG], p90[NFIG];
+  double area_ok; /* fraction within max(1, 2 %) */
+} acc_result;
+
+/* Generate, import and compare one campaign of npts-point profiles. */
+static void run(int npts, acc_result *R) {
+  char dir[1100], db[1100], path[1200];
+  snprintf(dir, sizeof dir, "%s", rwt_tmp("acc-synth"));
+  snprintf(db, sizeof db, "%s", rwt_tmp("acc.sqlite"));
+  rw_synth_opts so;
+  rw_synth_opts_default(&so);
+  so.out_dir = dir;
+  so.length_km = 0.45; /* straight, transition, R 1500 of the scaled layout */
+  so.campaigns = 1;
+  so.points = npts;
+  so.seed = 7;
+  rw_error e;
+  if (rw_synth_run(&so, NULL, NULL, &e) != RW_OK) fail_msg("rw_synth_run: %s", e.msg);
+
+  unlink(db);
+  snprintf(path, sizeof path, "%s-wal", db), unlink(path);
+  snprintf(path, sizeof path, "%s-shm", db), unlink(path);
+  rw_store *st;
+  assert_int_equal(rw_store_open(db, 0, &st, &e), RW_OK);
+  rw_pipeline *p; /* the defaults: unworn mode with AB fallback */
+  if (rw_pipeline_open(st, NULL, &p, &e) != RW_OK) fail_msg("rw_pipeline_open: %s", e.msg);
+  snprintf(path, sizeof path, "%s/campaign-1.csv", dir);
+  rw_import_stats sum;
+  if (rw_pipeline_import(p, path, &sum, &e) != RW_OK) fail_msg("import: %s", e.msg);
+  assert_int_equal(sum.fit_failed, 0);
+  rw_pipeline_close(p);
+  rw_store_close(st);
+
+  static truth_row tr[400];
+  snprintf(path, sizeof path, "%s/truth-1.csv", dir);
+  size_t nt = read_truth(path, tr, 400);
+  assert_true(nt >= 290 && nt <= 310); /* 0.45 km at 3 m, both rails */
+
+  sqlite3 *q;
+  assert_int_equal(sqlite3_open_v2(db, &q, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+  sqlite3_stmt *s;
+  assert_int_equal(sqlite3_prepare_v2(q,
+                                      "SELECT p.km, p.rail, w.w1_mm, w.w2_mm, w.area_total_mm2 "
+                                      "FROM profile p JOIN wear w ON w.profile_id = p.id",
+                                      -1, &s, NULL),
+                   SQLITE_OK);
+  static double err[NFIG][400];
+  size_t ok = 0, rows = 0;
+  memset(R, 0, sizeof *R);
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    double km = sqlite3_column_double(s, 0);
+    int rail = sqlite3_column_int(s, 1);
+    const truth_row *t = NULL;
+    for (size_t i = 0; i < nt && !t; i++)
+      if (tr[i].rail == rail && fabs(tr[i].km - km) < 5e-5) t = &tr[i];
+    assert_non_null(t);
+    rows++;
+    for (int j = 0; j < NFIG; j++) {
+      if (sqlite3_column_type(s, 2 + j) == SQLITE_NULL || isnan(t->fig[j])) continue;
+      err[j][R->n[j]++] = sqlite3_column_double(s, 2 + j) - t->fig[j];
+    }
+    if (sqlite3_column_type(s, 4) != SQLITE_NULL &&
+        fabs(sqlite3_column_double(s, 4) - t->fig[2]) <= fmax(1.0, 0.02 * t->fig[2]))
+      ok++;
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(q);
+  assert_int_equal(rows, nt);
+  R->area_ok = (double)ok / (double)rows;
+  for (int j = 0; j < NFIG; j++) {
+    assert_true(R->n[j] + 10 >= rows); /* a W2 may be missing on a deep face */
+    double m = 0;
+    for (size_t i = 0; i < R->n[j]; i++) m += err[j][i];
+    R->mean[j] = m / (double)R->n[j];
+    for (size_t i = 0; i < R->n[j]; i++) err[j][i] = fabs(err[j][i]);
+    qsort(err[j], R->n[j], sizeof(double), cmp_dbl);
+    R->p90[j] = err[j][(size_t)ceil(0.9 * (double)R->n[j]) - 1];
+  }
+  print_message("%d points, %zu profiles through import/fit/measure/store: W1 mean %+.3f P90 "
+                "%.3f, W2 mean %+.3f P90 %.3f mm, area mean %+.2f mm2, within max(1, 2%%) "
+                "%.0f %%\n",
+                npts, rows, R->mean[0], R->p90[0], R->mean[1], R->p90[1], R->mean[2],
+                100 * R->area_ok);
+}
+
+static void test_dense_bars(void **st) {
+  (void)st;
+  acc_result R;
+  run(4000, &R);
+  /* measured (302 profiles): W1 mean -0.000 P90 0.037, W2 -0.006 / 0.040 mm,
+  ** area within max(1, 2 %) 97 % */
+  assert_true(fabs(R.mean[0]) <= 0.05 && fabs(R.mean[1]) <= 0.05);
+  assert_true(R.p90[0] <= 0.05);
+  assert_true(R.p90[1] <= 0.05);
+  assert_true(R.area_ok >= 0.90);
+}
+
+static void test_recording_car_density(void **st) {
+  (void)st;
+  acc_result R;
+  run(500, &R);
+  /* measured: W1 mean -0.002 P90 0.080, W2 -0.013 / 0.108 mm, area mean
+  ** -0.13 mm2, within max(1, 2 %) 67 % */
+  assert_true(fabs(R.mean[0]) <= 0.03 && fabs(R.mean[1]) <= 0.03);
+  assert_true(fabs(R.mean[2]) <= 0.5);
+  assert_true(R.p90[0] <= 0.09);
+  assert_true(R.p90[1] <= 0.12);
+  assert_true(R.area_ok >= 0.60);
+}
+
+int main(void) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_dense_bars),
+      cmocka_unit_test(test_recording_car_density),
+  };
+  return cmocka_run_group_tests(tests, NULL, NULL);
+}
