@@ -508,8 +508,11 @@ static void sort_small(double *v, int n) {
 ** reading), or not at all (outside every zone). */
 enum { ZM_SIGN = 0, ZM_LOSS, ZM_GAIN, ZM_NONE };
 
-/* Line integral of F = h + kappa h^2/2 over the (s,h)-linear piece a -> b,
-** split and sorted into the four sums. */
+/* Integral of F = h + kappa h^2/2 over the (s,h)-linear piece a -> b,
+** split and sorted into the four sums.  chord = 1: the piece is a straight
+** chord of the measured polyline (the point reading's line integral, with
+** the chord correction below); 0: h is linear in s by construction (the
+** robust reading's quadrature over s). */
 static void integrate_piece(const rw_wear *w, mapped a, mapped b, acc *A, int zm, int chord) {
   if (zm == ZM_NONE) return;
   double ds = b.s - a.s, dh = b.h - a.h;
