@@ -107,6 +107,14 @@ typedef struct rw_fit_opts {
                                ** for sparse profiles) */
   int outlier_min_neighbours;  /* fewer neighbours -> outlier (default 2) */
   int outlier_window;          /* RW_OUTLIER_ORDERED: +-index window (8) */
+  double resample_mm;          /* > 0: resample the kept points with PCL's
+                               ** uniform sampling (one point per leaf of this
+                               ** size, the one nearest the leaf centre) for
+                               ** steps 3-4, so that every mm of surface
+                               ** weighs the same in the fit whatever the
+                               ** sensor's point density (default 0 = off:
+                               ** evenly sampled profiles gain nothing and
+                               ** lose points; doc/fit.md) */
   size_t max_fit_points;       /* subsample the kept points evenly to at most
                                ** this many for steps 3-4 (default 0 = all:
                                ** the fit's noise falls as 1/sqrt(points),

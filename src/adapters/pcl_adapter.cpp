@@ -7,6 +7,9 @@
 **    when fewer than m other points lie within radius r (Rusu and Cousins,
 **    "3D is here: Point Cloud Library (PCL)", ICRA 2011; PCL documentation
 **    "Removing outliers using a Conditional or RadiusOutlier removal").
+**  - pcl::UniformSampling (PCL filters module): one point per voxel of a
+**    given leaf, the one nearest the voxel centre (PCL documentation,
+**    "Downsampling a PointCloud using a VoxelGrid filter" for the grid).
 **  - pcl::IterativeClosestPoint (Besl and McKay, "A method for registration
 **    of 3-D shapes", IEEE PAMI 14(2), 1992) with
 **    pcl::registration::TransformationEstimation2D, which restricts the
@@ -23,6 +26,7 @@
 #pragma GCC diagnostic ignored "-Warray-bounds"
 #endif
 #include <pcl/filters/radius_outlier_removal.h>
+#include <pcl/filters/uniform_sampling.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/registration/icp.h>
@@ -117,6 +121,33 @@ extern "C" rw_status rw__pcl_radius_outliers(rw__pcl *w, const rw_pt2 *pts,
     return RW_OK;
   }
   RW_PCL_CATCH("radius outlier removal")
+}
+
+extern "C" rw_status rw__pcl_uniform_sample(rw__pcl *w, const rw_pt2 *pts,
+                                            size_t n, double leaf_mm,
+                                            unsigned char *keep, size_t *n_kept,
+                                            rw_error *err) {
+  if (!w || (!pts && n) || !keep)
+    return rw_seterr(err, RW_EINVAL, "rw__pcl_uniform_sample: NULL argument");
+  if (!(leaf_mm > 0))
+    return rw_seterr(err, RW_EINVAL, "rw__pcl_uniform_sample: leaf %g mm", leaf_mm);
+  try {
+    fill(*w->pts, pts, n);
+    pcl::UniformSampling<pcl::PointXYZ> us(true); /* true: report the removed */
+    us.setInputCloud(w->pts);
+    us.setRadiusSearch(leaf_mm);
+    us.filter(w->out);
+    for (size_t i = 0; i < n; i++) keep[i] = 1;
+    size_t removed = 0;
+    for (auto idx : *us.getRemovedIndices())
+      if (idx >= 0 && static_cast<size_t>(idx) < n && keep[idx]) {
+        keep[idx] = 0;
+        removed++;
+      }
+    if (n_kept) *n_kept = n - removed;
+    return RW_OK;
+  }
+  RW_PCL_CATCH("uniform sampling")
 }
 
 extern "C" rw_status rw__pcl_icp(rw__pcl *w, const rw_pt2 *src, size_t n,

@@ -33,6 +33,14 @@ rw_status rw__pcl_radius_outliers(rw__pcl *w, const rw_pt2 *pts, size_t n,
                                   unsigned char *keep, size_t *n_removed,
                                   rw_error *err);
 
+/* Uniform sampling (pcl::UniformSampling): of the points in each cell of a
+** grid of leaf_mm, the one nearest the cell centre is kept.  keep[i] = 1
+** for the kept points (input order is untouched), else 0; *n_kept gets
+** their number. */
+rw_status rw__pcl_uniform_sample(rw__pcl *w, const rw_pt2 *pts, size_t n,
+                                 double leaf_mm, unsigned char *keep,
+                                 size_t *n_kept, rw_error *err);
+
 /* Point-to-point ICP (pcl::IterativeClosestPoint with the 2-D SVD
 ** transformation estimate) of src[0..n-1] onto the target, starting from
 ** *xf (source -> target) and writing the result there.  Two stages: first

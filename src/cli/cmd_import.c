@@ -26,6 +26,9 @@ static void usage(FILE *f) {
         "  --mode MODE        fit mode: unworn (default; absolute wear, falls back\n"
         "                     to ab when the unworn zones are not measured) or ab\n"
         "                     (paper 001's A/B alignment, a lower bound)\n"
+        "  --resample MM      fit on one point per MM cell (PCL uniform sampling):\n"
+        "                     for sensors whose point density varies along the\n"
+        "                     profile (default: all points; doc/fit.md)\n"
         "  --rail-type T      nominal for files that do not say (60E1 54E1 60E2 49E1)\n"
         "  --side S           rail side for files that do not say (left, right)\n"
         "  --line L --track T --km KM --date YYYY-MM-DD --campaign C\n"
@@ -66,7 +69,7 @@ int rw_cmd_import(int argc, char **argv) {
   rw_pipeline_opts po;
   rw_pipeline_opts_init(&po);
   enum { O_DB = 256, O_LAYOUT, O_MGT, O_MODE, O_TYPE, O_SIDE, O_LINE, O_TRACK,
-         O_KM, O_DATE, O_CAMP, O_MY, O_MZ, O_JSON };
+         O_KM, O_DATE, O_CAMP, O_MY, O_MZ, O_JSON, O_RESAMPLE };
   static const struct option lo[] = {
       {"db", required_argument, 0, O_DB},        {"layout", required_argument, 0, O_LAYOUT},
       {"mgt-per-year", required_argument, 0, O_MGT}, {"mode", required_argument, 0, O_MODE},
@@ -75,6 +78,7 @@ int rw_cmd_import(int argc, char **argv) {
       {"km", required_argument, 0, O_KM},        {"date", required_argument, 0, O_DATE},
       {"campaign", required_argument, 0, O_CAMP}, {"mirror-y", required_argument, 0, O_MY},
       {"mirror-z", required_argument, 0, O_MZ},  {"json", no_argument, 0, O_JSON},
+      {"resample", required_argument, 0, O_RESAMPLE},
       {"help", no_argument, 0, 'h'},             {0, 0, 0, 0}};
   int c;
   optind = 1;
@@ -91,6 +95,13 @@ int rw_cmd_import(int argc, char **argv) {
       if (!strcmp(optarg, "unworn")) po.fit.mode = RW_FIT_UNWORN;
       else if (!strcmp(optarg, "ab")) po.fit.mode = RW_FIT_AB;
       else { rw_cli_errorf(cmd, "--mode: 'unworn' or 'ab', not '%s'", optarg); return RW_EXIT_USAGE; }
+      break;
+    case O_RESAMPLE:
+      if (rw_cli_parse_double(cmd, "--resample", optarg, &po.fit.resample_mm)) return RW_EXIT_USAGE;
+      if (!(po.fit.resample_mm > 0 && po.fit.resample_mm <= 10)) {
+        rw_cli_errorf(cmd, "--resample: a cell size in (0, 10] mm, not '%s'", optarg);
+        return RW_EXIT_USAGE;
+      }
       break;
     case O_TYPE:
       po.import.type = rw_profile_type_parse(optarg);

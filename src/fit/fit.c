@@ -50,6 +50,7 @@ struct rw_fitter {
   size_t *kept_idx;       /* input index of kept point k */
   rw_pt2 *kept;           /* kept points, measured frame */
   size_t *used_idx;       /* index into kept of used point j */
+  size_t *cand;           /* kept indices that may be used (resampling) */
   rw_pt2 *used;           /* used points, measured frame */
   rw_pt2 *q;              /* used points in the current nominal-frame guess */
   double *d, *s;          /* signed distance and foot arc length of q */
@@ -77,6 +78,7 @@ void rw_fit_opts_init(rw_fit_opts *o) {
   o->outlier_min_neighbours = 2;
   o->outlier_window = 8;
   o->max_fit_points = 0;
+  o->resample_mm = 0;
   o->ref_step_mm = 0.3;
   o->ab_depth_mm = 14.0;
   o->max_rot_rad = 8.0 * DEG;
@@ -144,6 +146,8 @@ static rw_status check_opts(const rw_fit_opts *o, rw_error *err) {
   if (!(o->outlier_radius_mm > 0) || o->outlier_min_neighbours < 0 ||
       o->outlier_window < 1)
     return rw_seterr(err, RW_EINVAL, "fit: bad outlier options");
+  if (!(o->resample_mm >= 0 && o->resample_mm <= 10))
+    return rw_seterr(err, RW_EINVAL, "fit: resample_mm must be in [0, 10]");
   if (!(o->ref_step_mm > 0) || !(o->ab_depth_mm > 0) || !(o->max_rot_rad > 0) ||
       !(o->icp_dist_mm > 0) || !(o->zone_max_dist_mm > 0) || !(o->inlier_mm > 0))
     return rw_seterr(err, RW_EINVAL, "fit: a length or angle option is <= 0");
@@ -163,6 +167,7 @@ void rw_fitter_close(rw_fitter *f) {
   free(f->kept_idx);
   free(f->kept);
   free(f->used_idx);
+  free(f->cand);
   free(f->used);
   free(f->q);
   free(f->d);
@@ -191,6 +196,7 @@ static rw_status grow(rw_fitter *f, size_t n) {
   RW__GROW(f->kept_idx);
   RW__GROW(f->kept);
   RW__GROW(f->used_idx);
+  RW__GROW(f->cand);
   RW__GROW(f->used);
   RW__GROW(f->q);
   RW__GROW(f->d);
@@ -965,11 +971,25 @@ rw_status rw_fit_profile(rw_fitter *f, const rw_pt2 *pts, size_t n,
     set_quality(res, RW_FITQ_FAILED, RW_FITR_TOO_FEW_POINTS);
     goto output;
   }
+  /* resampling (optional, PCL uniform sampling): the candidates for steps
+  ** 3-4 in f->cand; f->keep is free again here */
+  size_t nc = nk;
+  for (size_t k = 0; k < nk; k++) f->cand[k] = k;
+  if (o->resample_mm > 0) {
+    size_t nkeep = 0;
+    st = rw__pcl_uniform_sample(f->pcl, f->kept, nk, o->resample_mm, f->keep, &nkeep, err);
+    if (st) return st;
+    if (nkeep >= o->min_points) {
+      nc = 0;
+      for (size_t k = 0; k < nk; k++)
+        if (f->keep[k]) f->cand[nc++] = k;
+    }
+  }
   /* even subsample */
-  size_t nu = nk;
-  if (o->max_fit_points > 0 && nk > o->max_fit_points) nu = o->max_fit_points;
+  size_t nu = nc;
+  if (o->max_fit_points > 0 && nc > o->max_fit_points) nu = o->max_fit_points;
   for (size_t j = 0; j < nu; j++) {
-    size_t k = nu == nk ? j : (size_t)(((double)j + 0.5) * (double)nk / (double)nu);
+    size_t k = f->cand[nu == nc ? j : (size_t)(((double)j + 0.5) * (double)nc / (double)nu)];
     f->used_idx[j] = k;
     f->used[j] = f->kept[k];
     f->flags[f->kept_idx[k]] |= RW_FITPT_USED;

@@ -118,6 +118,13 @@ static void test_import_km_profile(void **st) {
   assert_non_null(strstr(out, "70&#176;"));
   /* no profile within 1 m */
   assert_int_equal(sh(1, "%s profile --db '%s' --track 1 --at 9.5 --rail left --svg -", rw(), db), 1);
+  /* --resample: a cell size or a usage error (exit 2, nothing imported) */
+  const char *c2 = rwt_fixture("demo/campaign-2.csv");
+  assert_int_equal(sh(1, "%s import --db '%s' --resample 0 '%s'", rw(), db, c2), 2);
+  assert_non_null(strstr(out, "--resample"));
+  assert_int_equal(sh(1, "%s import --db '%s' --resample 1 '%s'", rw(), db, c2), 0);
+  assert_non_null(strstr(out, "334 profiles"));
+  assert_non_null(strstr(out, "failed 0"));
 }
 
 /* Read "amplitude tan" rows of `railwear conicity` into t[0..7] (1..7 mm). */

@@ -201,6 +201,80 @@ static void test_worn_unworn_vs_ab(void **st) {
   rw_nominal_close(nom);
 }
 
+/* Resampling (resample_mm, PCL uniform sampling) makes the fit independent
+** of the sensor's point density: the same worn, noise-free surface sampled
+** evenly and with ten times the density over the worn gauge corner (a
+** camera that sees the corner face-on).  In `ab` mode the zone holds worn
+** surface, so the least squares depend on how the points are spread; with
+** resampling both samplings give the same transform. */
+static size_t dense_corner(const rw_nominal *nom, const srail_spec *sp, rw_pt2 *out,
+                           size_t cap) {
+  double s_c;
+  rw_pt2 gauge;
+  rw_nominal_point(nom, RW_NP_CROWN, NULL, &s_c, NULL);
+  rw_nominal_point(nom, RW_NP_GAUGE, &gauge, NULL, NULL);
+  double a = s_c - sp->half_arc_mm, b = s_c + sp->half_arc_mm, ds = 2 * sp->half_arc_mm / 499;
+  size_t n = 0;
+  for (double s = a; s <= b + 1e-9 && n < cap; ) {
+    rw_pt2 p;
+    rw_nominal_eval(nom, s, &p, NULL, NULL, NULL);
+    out[n++] = rw_xform2_apply(sp->m, srail_wear(sp, gauge, p));
+    s += (s > s_c + 15 && s < s_c + 35) ? ds / 10 : ds; /* the gauge corner */
+  }
+  return n;
+}
+
+static void test_resampling_density(void **st) {
+  (void)st;
+  rw_nominal *nom = open_nominal(RW_PTYPE_60E1);
+  srail_spec sp = default_spec();
+  sp.w1_mm = 1.0;
+  sp.w2_mm = 3.0;
+  sp.sigma_mm = 0;
+  sp.outlier_frac = 0;
+  static rw_pt2 even[NMAX], dense[NMAX], al[NMAX];
+  srail_make(nom, &sp, even, NULL);
+  size_t ne = sp.n;
+  size_t nd = dense_corner(nom, &sp, dense, NMAX);
+  assert_true(nd > 900 && nd < NMAX);
+  fit_err er[2][2];
+  size_t used[2][2];
+  for (int rs = 0; rs < 2; rs++) {
+    rw_fit_opts o;
+    rw_fit_opts_init(&o);
+    o.mode = RW_FIT_AB;
+    o.resample_mm = rs ? 1.0 : 0.0;
+    rw_fitter *f = NULL;
+    rw_error e;
+    if (rw_fitter_open(nom, &o, &f, &e)) fail_msg("open: %s", e.msg);
+    for (int d = 0; d < 2; d++) {
+      rw_fit_result r;
+      if (rw_fit_profile(f, d ? dense : even, d ? nd : ne, &r, al, NMAX, &e))
+        fail_msg("fit: %s", e.msg);
+      assert_true(r.quality != RW_FITQ_FAILED);
+      er[rs][d] = transform_error(nom, r.xf, sp.m);
+      used[rs][d] = r.n_used;
+      print_message("  resample %.1f %s: %zu of %zu points used, crown dz %.4f gauge dy %.4f\n",
+                    o.resample_mm, d ? "dense corner" : "even", r.n_used, d ? nd : ne,
+                    er[rs][d].crown_dz, er[rs][d].gauge_dy);
+    }
+    rw_fitter_close(f);
+  }
+  /* without resampling the dense corner pulls the ab fit ... */
+  double d0 = fabs(er[0][1].gauge_dy - er[0][0].gauge_dy) + fabs(er[0][1].crown_dz - er[0][0].crown_dz);
+  /* ... with it both samplings agree */
+  double d1 = fabs(er[1][1].gauge_dy - er[1][0].gauge_dy) + fabs(er[1][1].crown_dz - er[1][0].crown_dz);
+  print_message("  density effect: %.4f mm without resampling, %.4f mm with\n", d0, d1);
+  /* measured: 0.580 mm without, 0.018 mm with 1 mm leaves */
+  assert_true(d0 > 0.3);
+  assert_true(d1 < 0.1 * d0);
+  /* 1 mm leaves on a 220 mm arc: about one point per mm on either profile
+  ** (236 and 239 measured) */
+  assert_true(used[1][0] > 150 && used[1][0] < 350);
+  assert_true(used[1][1] + 30 > used[1][0] && used[1][1] < used[1][0] + 30);
+  rw_nominal_close(nom);
+}
+
 /* A pose beyond the A/B search range (15 degrees): the coarse guess is
 ** poor, ICP runs and the fit still converges to the truth. */
 static void test_big_rotation_uses_icp(void **st) {
@@ -521,6 +595,7 @@ int main(void) {
       cmocka_unit_test(test_exact_both_modes),
       cmocka_unit_test(test_noise_outliers_both_modes),
       cmocka_unit_test(test_worn_unworn_vs_ab),
+      cmocka_unit_test(test_resampling_density),
       cmocka_unit_test(test_big_rotation_uses_icp),
       cmocka_unit_test(test_options_and_output),
       cmocka_unit_test(test_unordered_input),
