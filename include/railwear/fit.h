@@ -103,8 +103,8 @@ typedef struct rw_fit_opts {
   /* step 1 */
   rw_fit_outlier outlier;
   double outlier_radius_mm;    /* neighbour radius (default 1.5 mm; raised to
-                               ** 2 x the median point spacing, at most 3 mm,
-                               ** for sparse profiles) */
+                               ** 3 x the median point spacing, at most
+                               ** 2.5 mm, for sparse profiles) */
   int outlier_min_neighbours;  /* fewer neighbours -> outlier (default 2) */
   int outlier_window;          /* RW_OUTLIER_ORDERED: +-index window (8) */
   double resample_mm;          /* > 0: resample the kept points with PCL's

@@ -928,8 +928,11 @@ rw_status rw_fit_profile(rw_fitter *f, const rw_pt2 *pts, size_t n,
       f->s[i] = hypot(pts[i + 1].y - pts[i].y, pts[i + 1].z - pts[i].z);
     f->spacing = rw__select_k(f->s, n - 1, (n - 1) / 2);
   }
-  double radius = o->outlier_radius_mm;
-  if (2.0 * f->spacing > radius) radius = fmin(2.0 * f->spacing, 3.0);
+  /* sparse profiles: 3 x the median spacing, so that a point on a steep
+  ** worn flank (the spacing stretched by sqrt(1 + h'^2), 2.6x on a 9 mm
+  ** gauge-face bump of 6 mm half-width) keeps its neighbours; at most
+  ** 2.5 mm, below the 3 mm of the smallest outlier this must catch */
+  double radius = fmax(o->outlier_radius_mm, fmin(3.0 * f->spacing, 2.5));
   f->band = fmax(1.0, fmin(2.0 * f->spacing, 3.0));
 
   /* 1. outliers */

@@ -474,6 +474,58 @@ static void test_synth_worn_heads(void **st) {
   rw_nominal_close(nom);
 }
 
+/* Deep gauge-face wear at a sparse sampling (250 points, 0.76 mm, the
+** fixtures/demo density): the points on the steep flanks of a 9 mm face
+** bump lie up to 2.6x the median spacing apart and are real surface, not
+** outliers; the real outliers (3..10 mm off) are still found. */
+static void test_deep_wear_sparse_flanks(void **st) {
+  (void)st;
+  rw_nominal *nom = open_nominal(RW_PTYPE_54E1);
+  rw_synth_head *h = NULL;
+  rw_error e;
+  assert_int_equal(rw_synth_head_open(nom, NULL, &h, &e), RW_OK);
+  rw_fit_opts o;
+  rw_fit_opts_init(&o);
+  o.mode = RW_FIT_UNWORN;
+  rw_fitter *f = NULL;
+  assert_int_equal(rw_fitter_open(nom, &o, &f, &e), RW_OK);
+  enum { N = 250 };
+  static rw_pt2 clean[N], pts[N];
+  static unsigned char isout[N];
+  rw_synth_shape sh = {0.4, 6.0, 9.0, 0.0};
+  assert_int_equal(rw_synth_head_points(h, &sh, N, clean, &e), RW_OK);
+  rw_xform2 m = {-atan(1.0 / 20.0), 25.0, -60.0};
+  srail_rng r = {4242};
+  size_t nout = 0;
+  for (int j = 0; j < N; j++) {
+    pts[j] = rw_xform2_apply(m, clean[j]);
+    isout[j] = j % 25 == 7; /* 10 outliers, 3..10 mm along the sensor z */
+    if (isout[j]) {
+      pts[j].z += (srail_u01(&r) < 0.5 ? -1 : 1) * (3.0 + 7.0 * srail_u01(&r));
+      nout++;
+    }
+  }
+  rw_fit_result res;
+  assert_int_equal(rw_fit_profile(f, pts, N, &res, NULL, 0, &e), RW_OK);
+  size_t hit = 0, false_pos = 0;
+  for (int j = 0; j < N; j++) {
+    int flagged = (res.flags[j] & RW_FITPT_OUTLIER) != 0;
+    hit += flagged && isout[j];
+    false_pos += flagged && !isout[j];
+  }
+  print_message("  deep face wear, 250 points: %zu of %zu outliers found, %zu surface points "
+                "flagged\n", hit, nout, false_pos);
+  assert_int_equal(hit, nout);
+  assert_int_equal(false_pos, 0);
+  assert_int_equal(res.quality, RW_FITQ_GOOD);
+  fit_err er = transform_error(nom, res.xf, m);
+  assert_near(er.crown_dz, 0, 0.02);
+  assert_near(er.gauge_dy, 0, 0.02);
+  rw_fitter_close(f);
+  rw_synth_head_close(h);
+  rw_nominal_close(nom);
+}
+
 /* Real data nobody here made: the Manchester benchmark UIC60 rail
 ** (fixtures/fit/MBench_UIC60_v3.ban, MiniProf: X lateral, Y depth below
 ** the top), canted 1:40.  Read as (y, z) = (+-X, -Y), both mirror images.
@@ -601,6 +653,7 @@ int main(void) {
       cmocka_unit_test(test_unordered_input),
       cmocka_unit_test(test_54e1),
       cmocka_unit_test(test_synth_worn_heads),
+      cmocka_unit_test(test_deep_wear_sparse_flanks),
       cmocka_unit_test(test_real_benchmark_rail),
       cmocka_unit_test(test_failures),
   };
