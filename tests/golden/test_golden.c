@@ -52,6 +52,8 @@ typedef struct set_result {
   gg_stat st[NMODE][NFIG];
   size_t area_ok[NMODE];   /* |err| <= max(1, 2 % truth) */
   size_t area_le1[NMODE];  /* err <= 1 mm^2 */
+  size_t net_le1[NMODE];   /* net area (loss - gain, paper 001's "difference
+                           ** in area") - truth's net <= 1 mm^2 */
   size_t n[NMODE];
   size_t fit_bad[NMODE];
 } set_result;
@@ -115,6 +117,8 @@ static void run_set(const rw_nominal *nom, size_t npts, int nprof, uint64_t seed
       R->n[m]++;
       if (fabs(err[F_AREA]) <= fmax(1.0, 0.02 * t->area_total_mm2)) R->area_ok[m]++;
       if (err[F_AREA] <= 1.0) R->area_le1[m]++;
+      if ((r.area_total_mm2 - r.gain_total_mm2) - (t->area_total_mm2 - t->gain_total_mm2) <= 1.0)
+        R->net_le1[m]++;
     }
   }
   free(pts);
@@ -136,10 +140,11 @@ static void print_set(const char *title, const set_result *R) {
                     gg_mean(s), gg_rms(s), gg_pabs(s, 0.9), gg_pq(s, 0.1), gg_pq(s, 0.9));
     }
     print_message("  %-8s profiles %zu (fit failed %zu): area within max(1, 2%%) %.0f %%, "
-                  "area - truth <= 1 mm^2 %.0f %%\n",
+                  "area - truth <= 1 mm^2 %.0f %%, net area - truth's <= 1 mm^2 %.0f %%\n",
                   mode_name[m], R->n[m], R->fit_bad[m],
                   100.0 * (double)R->area_ok[m] / (double)(R->n[m] ? R->n[m] : 1),
-                  100.0 * (double)R->area_le1[m] / (double)(R->n[m] ? R->n[m] : 1));
+                  100.0 * (double)R->area_le1[m] / (double)(R->n[m] ? R->n[m] : 1),
+                  100.0 * (double)R->net_le1[m] / (double)(R->n[m] ? R->n[m] : 1));
   }
 }
 
@@ -182,7 +187,12 @@ static void check(const set_result *R, int m, const limits *L, const char *what)
   assert_true(R->n[m] >= 0.95 * (double)(R->n[m] + R->fit_bad[m]));
   if (getenv("RW_GOLDEN_NOASSERT")) return;
   assert_true(frac >= L->area_ok_frac);
-  if (m == M_AB) return; /* ab: W1/W2 are lower bounds by design, B3 only */
+  /* ab: W1/W2 are lower bounds by design, B3 only (on the loss and on the
+  ** net difference of areas alike) */
+  if (m == M_AB) {
+    assert_true((double)R->net_le1[m] / n >= L->area_ok_frac);
+    return;
+  }
   assert_true(fabs(gg_mean(&R->st[m][F_AREA])) <= L->area_mean);
   assert_true(fabs(mw1) <= L->w_mean);
   assert_true(fabs(mw2) <= L->w_mean);

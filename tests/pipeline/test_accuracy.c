@@ -6,7 +6,7 @@
 ** rw_pipeline_import reads, fits (`unworn`), measures and stores it (about
 ** 300 profiles); the
 ** stored figures are read back from SQLite and compared with truth-1.csv,
-** profile by profile.  Two densities:
+** profile by profile.  Two densities, and `ab` mode on the demo set:
 **   4,000 points per profile (0.048 mm): the bars themselves, W1 and W2
 **         P90 |error| <= 0.05 mm, |bias| <= 0.05 mm, total area within
 **         max(1 mm^2, 2 %) for >= 90 % of the profiles;
@@ -26,7 +26,7 @@
 #include "railwear/synth.h"
 #include "rwtest.h"
 
-enum { MAXP = 4096, NFIG = 3 }; /* W1, W2, area_total */
+enum { NFIG = 4 }; /* W1, W2, area_total, gain_total */
 
 typedef struct truth_row {
   double km;
@@ -46,17 +46,19 @@ static size_t read_truth(const char *path, truth_row *rows, size_t cap) {
   FILE *f = fopen(path, "r");
   if (!f) fail_msg("cannot open %s", path);
   char line[4096];
-  int c_km = -1, c_rail = -1, c_fig[NFIG] = {-1, -1, -1};
+  int c_km = -1, c_rail = -1, c_fig[NFIG] = {-1, -1, -1, -1};
   size_t n = 0;
   while (fgets(line, sizeof line, f)) {
     if (line[0] == '#') continue;
     if (c_km < 0) { /* header */
-      static const char *names[NFIG] = {"w1_mm", "w2_mm", "area_total_mm2"};
+      static const char *names[NFIG] = {"w1_mm", "w2_mm", "area_total_mm2",
+                                        "gain_total_mm2"};
       char tmp[4096];
       strcpy(tmp, line), c_km = col_of(tmp, "km");
       strcpy(tmp, line), c_rail = col_of(tmp, "rail");
       for (int j = 0; j < NFIG; j++) strcpy(tmp, line), c_fig[j] = col_of(tmp, names[j]);
-      assert_true(c_km >= 0 && c_rail >= 0 && c_fig[0] >= 0 && c_fig[1] >= 0 && c_fig[2] >= 0);
+      assert_true(c_km >= 0 && c_rail >= 0);
+      for (int j = 0; j < NFIG; j++) assert_true(c_fig[j] >= 0);
       continue;
     }
     assert_true(n < cap);
@@ -79,16 +81,97 @@ static int cmp_dbl(const void *a, const void *b) {
 }
 
 typedef struct acc_result {
+  size_t rows;
   size_t n[NFIG];
   double mean[NFIG], p90[NFIG];
-  double area_ok; /* fraction within max(1, 2 %) */
+  double area_ok;  /* fraction with area_total within max(1, 2 %) */
+  double loss_le1; /* fraction with area_total - truth <= 1 mm^2 */
+  double net_le1;  /* fraction with (loss - gain) - truth's <= 1 mm^2 */
 } acc_result;
 
-/* Generate, import and compare one campaign of npts-point profiles. */
-static void run(int npts, acc_result *R) {
-  char dir[1100], db[1100], path[1200];
-  snprintf(dir, sizeof dir, "%s", rwt_tmp("acc-synth"));
+/* Import campaign (a run CSV) into a fresh database with fit mode `mode`
+** (AB fallback on), read the stored figures back and compare them with the
+** truth file, profile by profile. */
+static void compare(const char *campaign, const char *truth, rw_fit_mode mode,
+                    acc_result *R) {
+  char db[1100], side[1200];
   snprintf(db, sizeof db, "%s", rwt_tmp("acc.sqlite"));
+  unlink(db);
+  snprintf(side, sizeof side, "%s-wal", db), unlink(side);
+  snprintf(side, sizeof side, "%s-shm", db), unlink(side);
+  rw_error e;
+  rw_store *st;
+  assert_int_equal(rw_store_open(db, 0, &st, &e), RW_OK);
+  rw_pipeline_opts po;
+  rw_pipeline_opts_init(&po);
+  po.fit.mode = mode;
+  rw_pipeline *p;
+  if (rw_pipeline_open(st, &po, &p, &e) != RW_OK) fail_msg("rw_pipeline_open: %s", e.msg);
+  rw_import_stats sum;
+  if (rw_pipeline_import(p, campaign, &sum, &e) != RW_OK) fail_msg("import: %s", e.msg);
+  assert_int_equal(sum.fit_failed, 0);
+  rw_pipeline_close(p);
+  rw_store_close(st);
+
+  static truth_row tr[400];
+  size_t nt = read_truth(truth, tr, 400);
+
+  sqlite3 *q;
+  assert_int_equal(sqlite3_open_v2(db, &q, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
+  sqlite3_stmt *s;
+  assert_int_equal(sqlite3_prepare_v2(q,
+                                      "SELECT p.km, p.rail, w.w1_mm, w.w2_mm, w.area_total_mm2, "
+                                      "w.gain_total_mm2 "
+                                      "FROM profile p JOIN wear w ON w.profile_id = p.id",
+                                      -1, &s, NULL),
+                   SQLITE_OK);
+  static double err[NFIG][400];
+  size_t ok = 0, le1 = 0, net1 = 0;
+  memset(R, 0, sizeof *R);
+  while (sqlite3_step(s) == SQLITE_ROW) {
+    double km = sqlite3_column_double(s, 0);
+    int rail = sqlite3_column_int(s, 1);
+    const truth_row *t = NULL;
+    for (size_t i = 0; i < nt && !t; i++)
+      if (tr[i].rail == rail && fabs(tr[i].km - km) < 5e-5) t = &tr[i];
+    assert_non_null(t);
+    R->rows++;
+    for (int j = 0; j < NFIG; j++) {
+      if (sqlite3_column_type(s, 2 + j) == SQLITE_NULL || isnan(t->fig[j])) continue;
+      err[j][R->n[j]++] = sqlite3_column_double(s, 2 + j) - t->fig[j];
+    }
+    double loss = sqlite3_column_double(s, 4), gain = sqlite3_column_double(s, 5);
+    ok += fabs(loss - t->fig[2]) <= fmax(1.0, 0.02 * t->fig[2]);
+    le1 += loss - t->fig[2] <= 1.0;
+    net1 += (loss - gain) - (t->fig[2] - t->fig[3]) <= 1.0;
+  }
+  sqlite3_finalize(s);
+  sqlite3_close(q);
+  assert_int_equal(R->rows, nt);
+  R->area_ok = (double)ok / (double)R->rows;
+  R->loss_le1 = (double)le1 / (double)R->rows;
+  R->net_le1 = (double)net1 / (double)R->rows;
+  for (int j = 0; j < NFIG; j++) {
+    assert_int_equal(R->n[j], R->rows); /* every figure read */
+    double m = 0;
+    for (size_t i = 0; i < R->n[j]; i++) m += err[j][i];
+    R->mean[j] = m / (double)R->n[j];
+    for (size_t i = 0; i < R->n[j]; i++) err[j][i] = fabs(err[j][i]);
+    qsort(err[j], R->n[j], sizeof(double), cmp_dbl);
+    R->p90[j] = err[j][(size_t)ceil(0.9 * (double)R->n[j]) - 1];
+  }
+  print_message("%s, %s mode, %zu profiles: W1 mean %+.3f P90 %.3f, W2 mean %+.3f P90 "
+                "%.3f mm, area mean %+.2f mm2, within max(1, 2%%) %.0f %%, loss - truth <= 1 "
+                "%.0f %%, net - truth's net <= 1 %.0f %%\n",
+                campaign, mode == RW_FIT_AB ? "ab" : "unworn", R->rows, R->mean[0], R->p90[0],
+                R->mean[1], R->p90[1], R->mean[2], 100 * R->area_ok, 100 * R->loss_le1,
+                100 * R->net_le1);
+}
+
+/* Generate 0.45 km of track with npts-point profiles and compare. */
+static void run(int npts, acc_result *R) {
+  char dir[1100], csv[1200], truth[1200];
+  snprintf(dir, sizeof dir, "%s", rwt_tmp("acc-synth"));
   rw_synth_opts so;
   rw_synth_opts_default(&so);
   so.out_dir = dir;
@@ -98,71 +181,10 @@ static void run(int npts, acc_result *R) {
   so.seed = 7;
   rw_error e;
   if (rw_synth_run(&so, NULL, NULL, &e) != RW_OK) fail_msg("rw_synth_run: %s", e.msg);
-
-  unlink(db);
-  snprintf(path, sizeof path, "%s-wal", db), unlink(path);
-  snprintf(path, sizeof path, "%s-shm", db), unlink(path);
-  rw_store *st;
-  assert_int_equal(rw_store_open(db, 0, &st, &e), RW_OK);
-  rw_pipeline *p; /* the defaults: unworn mode with AB fallback */
-  if (rw_pipeline_open(st, NULL, &p, &e) != RW_OK) fail_msg("rw_pipeline_open: %s", e.msg);
-  snprintf(path, sizeof path, "%s/campaign-1.csv", dir);
-  rw_import_stats sum;
-  if (rw_pipeline_import(p, path, &sum, &e) != RW_OK) fail_msg("import: %s", e.msg);
-  assert_int_equal(sum.fit_failed, 0);
-  rw_pipeline_close(p);
-  rw_store_close(st);
-
-  static truth_row tr[400];
-  snprintf(path, sizeof path, "%s/truth-1.csv", dir);
-  size_t nt = read_truth(path, tr, 400);
-  assert_true(nt >= 290 && nt <= 310); /* 0.45 km at 3 m, both rails */
-
-  sqlite3 *q;
-  assert_int_equal(sqlite3_open_v2(db, &q, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
-  sqlite3_stmt *s;
-  assert_int_equal(sqlite3_prepare_v2(q,
-                                      "SELECT p.km, p.rail, w.w1_mm, w.w2_mm, w.area_total_mm2 "
-                                      "FROM profile p JOIN wear w ON w.profile_id = p.id",
-                                      -1, &s, NULL),
-                   SQLITE_OK);
-  static double err[NFIG][400];
-  size_t ok = 0, rows = 0;
-  memset(R, 0, sizeof *R);
-  while (sqlite3_step(s) == SQLITE_ROW) {
-    double km = sqlite3_column_double(s, 0);
-    int rail = sqlite3_column_int(s, 1);
-    const truth_row *t = NULL;
-    for (size_t i = 0; i < nt && !t; i++)
-      if (tr[i].rail == rail && fabs(tr[i].km - km) < 5e-5) t = &tr[i];
-    assert_non_null(t);
-    rows++;
-    for (int j = 0; j < NFIG; j++) {
-      if (sqlite3_column_type(s, 2 + j) == SQLITE_NULL || isnan(t->fig[j])) continue;
-      err[j][R->n[j]++] = sqlite3_column_double(s, 2 + j) - t->fig[j];
-    }
-    if (sqlite3_column_type(s, 4) != SQLITE_NULL &&
-        fabs(sqlite3_column_double(s, 4) - t->fig[2]) <= fmax(1.0, 0.02 * t->fig[2]))
-      ok++;
-  }
-  sqlite3_finalize(s);
-  sqlite3_close(q);
-  assert_int_equal(rows, nt);
-  R->area_ok = (double)ok / (double)rows;
-  for (int j = 0; j < NFIG; j++) {
-    assert_true(R->n[j] + 10 >= rows); /* a W2 may be missing on a deep face */
-    double m = 0;
-    for (size_t i = 0; i < R->n[j]; i++) m += err[j][i];
-    R->mean[j] = m / (double)R->n[j];
-    for (size_t i = 0; i < R->n[j]; i++) err[j][i] = fabs(err[j][i]);
-    qsort(err[j], R->n[j], sizeof(double), cmp_dbl);
-    R->p90[j] = err[j][(size_t)ceil(0.9 * (double)R->n[j]) - 1];
-  }
-  print_message("%d points, %zu profiles through import/fit/measure/store: W1 mean %+.3f P90 "
-                "%.3f, W2 mean %+.3f P90 %.3f mm, area mean %+.2f mm2, within max(1, 2%%) "
-                "%.0f %%\n",
-                npts, rows, R->mean[0], R->p90[0], R->mean[1], R->p90[1], R->mean[2],
-                100 * R->area_ok);
+  snprintf(csv, sizeof csv, "%s/campaign-1.csv", dir);
+  snprintf(truth, sizeof truth, "%s/truth-1.csv", dir);
+  compare(csv, truth, RW_FIT_UNWORN, R);
+  assert_true(R->rows >= 290 && R->rows <= 310); /* 0.45 km at 3 m, both rails */
 }
 
 static void test_dense_bars(void **st) {
@@ -190,10 +212,31 @@ static void test_recording_car_density(void **st) {
   assert_true(R.area_ok >= 0.60);
 }
 
+/* `ab` mode on the heavily worn demo campaign 3 (fixtures/demo: 250 points,
+** W2 up to 8 mm): paper 001's worn area, the difference of areas (loss -
+** gain), is a lower bound on every profile; the loss alone exceeds the
+** truth where deep gauge wear moves the A/B alignment sideways
+** (doc/wear.md: every such profile has a true W2 above 4.7 mm). */
+static void test_ab_lower_bound_demo(void **st) {
+  (void)st;
+  char csv[4200], truth[4200];
+  snprintf(csv, sizeof csv, "%s", rwt_fixture("demo/campaign-3.csv"));
+  snprintf(truth, sizeof truth, "%s", rwt_fixture("demo/truth-3.csv"));
+  acc_result R;
+  compare(csv, truth, RW_FIT_AB, &R);
+  assert_int_equal(R.rows, 334);
+  /* measured: net 100 %, loss 88 % (295 of 334) */
+  assert_true(R.net_le1 == 1.0);
+  assert_true(R.loss_le1 >= 0.85);
+  /* W1 and W2 under A/B alignment are lower bounds too */
+  assert_true(R.mean[0] < 0 && R.mean[1] < 0);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_dense_bars),
       cmocka_unit_test(test_recording_car_density),
+      cmocka_unit_test(test_ab_lower_bound_demo),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
