@@ -71,13 +71,16 @@ static void normal_line(FILE *f, const view *v, const rw_nominal *nom, double s,
   if (outer) *outer = b;
 }
 
+/* al[0..n-1]: the kept points (aligned), ol[0..no-1] the outliers the
+** fitter removed, drawn as marks and left out of the line and the shading. */
 static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
-                     const rw_pt2 *al, size_t n, const rw_stored_profile *sp) {
+                     const rw_pt2 *al, size_t n, const rw_pt2 *ol, size_t no,
+                     const rw_stored_profile *sp) {
   FILE *f = fopen(path, "w");
   if (!f) return -1;
   const rw_profile *np = rw_nominal_profile(nom);
   view v = {-45, 8, 9.0, 0, 0};
-  v.w = 90 * v.scale + 120;
+  v.w = 90 * v.scale + 200;
   v.h = 40 * v.scale + 130;
   double zmin = -32;
   fprintf(f,
@@ -109,7 +112,9 @@ static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
   poly_path(f, &v, rw_profile_points(np), rw_profile_count(np), 1);
   fprintf(f, "'/></clipPath><clipPath id='meas'><path d='");
   poly_path(f, &v, al, n, 1);
-  fprintf(f, "'/></clipPath></defs>\n");
+  fprintf(f, "'/></clipPath><clipPath id='plot'><rect x='%.2f' y='%.2f' width='%.2f' "
+             "height='%.2f'/></clipPath></defs>\n",
+          px(&v, -45), pz(&v, 8), px(&v, 45) - px(&v, -45), pz(&v, zmin) - pz(&v, 8));
   /* symmetric difference (evenodd) clipped to the band, then to each side */
   for (int k = 0; k < 2; k++) {
     fprintf(f, "<g clip-path='url(#band)'><g clip-path='url(#%s)'><path fill-rule='evenodd' "
@@ -148,11 +153,11 @@ static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
   label(f, &v, (rw_pt2){pg5.y, pg5.z + 6}, 4, 0, "5&#176;", "start");
   label(f, &v, (rw_pt2){pf5.y, pf5.z + 6}, -4, 0, "5&#176;", "end");
   /* curves */
-  fprintf(f, "<path fill='none' stroke='black' stroke-width='1.6' d='");
+  fprintf(f, "<g clip-path='url(#plot)'><path fill='none' stroke='black' stroke-width='1.6' d='");
   poly_path(f, &v, rw_profile_points(np), rw_profile_count(np), 0);
   fprintf(f, "'/>\n<path fill='none' stroke='#1f5fbf' stroke-width='1.2' d='");
   poly_path(f, &v, al, n, 0);
-  fprintf(f, "'/>\n");
+  fprintf(f, "'/></g>\n");
   /* A: highest measured point; B: measured gauge face 14 mm below A */
   size_t ia = 0;
   for (size_t i = 1; i < n; i++)
@@ -166,6 +171,10 @@ static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
       break;
     }
   }
+  for (size_t i = 0; i < no; i++) /* outliers, where they fall in the view */
+    if (ol[i].y > -45 && ol[i].y < 45 && ol[i].z > zmin && ol[i].z < 8)
+      fprintf(f, "<circle cx='%.2f' cy='%.2f' r='2.5' fill='none' stroke='#c0392b'/>\n",
+              px(&v, ol[i].y), pz(&v, ol[i].z));
   fprintf(f, "<circle cx='%.2f' cy='%.2f' r='4' fill='#222'/>\n", px(&v, A.y), pz(&v, A.z));
   label(f, &v, A, 6, -8, "A", "start");
   if (isfinite(B.y)) {
@@ -184,6 +193,10 @@ static int write_svg(const char *path, const rw_nominal *nom, const rw_wear *wh,
           lx, ly, lx + 24, ly, lx + 30, ly + 4, lx + 110, ly, lx + 134, ly, lx + 140, ly + 4,
           lx + 290, ly - 6, lx + 310, ly + 4, sp->has_wear ? sp->wear.area_total_mm2 : NAN,
           lx + 470, ly - 6, lx + 490, ly + 4, sp->has_wear ? sp->wear.gain_total_mm2 : NAN);
+  fprintf(f,
+          "<circle cx='%.0f' cy='%.0f' r='2.5' fill='none' stroke='#c0392b'/>"
+          "<text x='%.0f' y='%.0f'>outliers, not used (%zu)</text>\n",
+          lx + 657, ly - 1, lx + 666, ly + 4, no);
   fprintf(f, "</svg>\n");
   return fclose(f) == 0 ? 0 : -1;
 }
@@ -245,7 +258,8 @@ int rw_cmd_profile(int argc, char **argv) {
     return rw_cli_fail(cmd, &err);
   int rc = RW_EXIT_FAIL;
   rw_stored_profile sp;
-  rw_pt2 *pts = NULL, *al = NULL;
+  rw_pt2 *pts = NULL, *al = NULL, *ol = NULL;
+  rw_fitter *fit = NULL;
   rw_nominal *nom = NULL;
   rw_wear *wh = NULL;
   if (rw_store_get_profile(st, line, track, rail, km, campaign, &sp, &err) != RW_OK) {
@@ -270,17 +284,41 @@ int rw_cmd_profile(int argc, char **argv) {
     goto done;
   }
   rw_xform2 xf = {sp.fit.theta_rad, sp.fit.ty_mm, sp.fit.tz_mm};
-  for (size_t i = 0; i < n; i++) al[i] = rw_xform2_apply(xf, pts[i]);
   if (rw_nominal_open(t, 0, &nom, &err) != RW_OK || rw_wear_open(nom, NULL, &wh, &err) != RW_OK) {
     rw_cli_fail(cmd, &err);
     goto done;
+  }
+  /* the fitter's outlier verdicts (deterministic, the import's defaults);
+  ** the stored transform is kept: kept points to al[0..nk), outliers to
+  ** ol[0..no) */
+  rw_fit_opts fo;
+  rw_fit_opts_init(&fo);
+  fo.mode = sp.fit.mode == RW_FIT_AB ? RW_FIT_AB : RW_FIT_UNWORN;
+  rw_fit_result fr;
+  ol = malloc((n ? n : 1) * sizeof *ol);
+  if (!ol) {
+    rw_cli_errorf(cmd, "out of memory for %zu points", n);
+    goto done;
+  }
+  if (rw_fitter_open(nom, &fo, &fit, &err) != RW_OK ||
+      rw_fit_profile(fit, pts, n, &fr, NULL, 0, &err) != RW_OK) {
+    rw_cli_fail(cmd, &err);
+    goto done;
+  }
+  size_t nk = 0, no = 0;
+  for (size_t i = 0; i < n; i++) {
+    rw_pt2 q = rw_xform2_apply(xf, pts[i]);
+    if (fr.flags && (fr.flags[i] & RW_FITPT_OUTLIER))
+      ol[no++] = q;
+    else
+      al[nk++] = q;
   }
   char defsvg[128];
   snprintf(defsvg, sizeof defsvg, "profile-%.3f-%s.svg", sp.km, rw_store_side_name(rail));
   if (!svg) svg = defsvg;
   int wrote = 0;
   if (strcmp(svg, "-")) {
-    if (write_svg(svg, nom, wh, al, n, &sp)) {
+    if (write_svg(svg, nom, wh, al, nk, ol, no, &sp)) {
       rw_cli_errorf(cmd, "%s: cannot write the SVG", svg);
       goto done;
     }
@@ -302,7 +340,8 @@ int rw_cmd_profile(int argc, char **argv) {
     json_num("ty_mm", sp.fit.ty_mm, 1);
     json_num("tz_mm", sp.fit.tz_mm, 1);
     json_num("rms_mm", sp.fit.rms_mm, 1);
-    printf("\"inliers\":%lld,\"used\":%lld}", (long long)sp.fit.inliers, (long long)sp.fit.n_used);
+    printf("\"inliers\":%lld,\"used\":%lld,\"outliers\":%zu}", (long long)sp.fit.inliers,
+           (long long)sp.fit.n_used, no);
     if (sp.has_wear) {
       printf(",\"wear\":{");
       json_num("w1_mm", w->w1_mm, 1);
@@ -325,11 +364,11 @@ int rw_cmd_profile(int argc, char **argv) {
     printf("%s track %s, %s rail, km %.4f, campaign %s (%s), nominal %s, %zu points\n", sp.line,
            sp.track, rw_store_side_name(rail), sp.km, sp.campaign, sp.date, sp.type, n);
     printf("fit      mode %s, quality %s, rotation %.3f mrad, shift %.3f / %.3f mm, "
-           "RMS %.3f mm, %lld inliers of %lld\n",
+           "RMS %.3f mm, %lld inliers of %lld, %zu outliers\n",
            sp.fit.mode == RW_FIT_AB ? "ab" : "unworn",
            rw_fit_quality_name((rw_fit_quality)sp.fit.quality), 1e3 * sp.fit.theta_rad,
            sp.fit.ty_mm, sp.fit.tz_mm, sp.fit.rms_mm, (long long)sp.fit.inliers,
-           (long long)sp.fit.n_used);
+           (long long)sp.fit.n_used, no);
     if (sp.has_wear) {
       printf("wear     W1 %.2f mm   W2 %.2f mm   W3 %.2f mm\n", w->w1_mm, w->w2_mm, w->w3_mm);
       printf("area     worn gauge %.1f + field %.1f = %.1f mm2;  gain %.1f mm2\n",
@@ -341,6 +380,8 @@ int rw_cmd_profile(int argc, char **argv) {
   }
   rc = RW_EXIT_OK;
 done:
+  rw_fitter_close(fit);
+  free(ol);
   free(pts);
   free(al);
   rw_wear_close(wh);
