@@ -108,6 +108,10 @@ static void test_import_km_profile(void **st) {
   assert_near(json_num(out, "w2_mm"), 3.291, 0.5);
   assert_near(json_num(out, "w3_mm"), 2.245, 0.5);
   assert_near(json_num(out, "area_total_mm2"), 21.55, 3.0);
+  /* 2 % outliers of 250 points: the fitter's filter finds a few, none of
+  ** them drawn into the measured line */
+  double nout = json_num(out, "outliers");
+  assert_true(nout >= 1 && nout <= 15);
   FILE *f = fopen(svg, "r");
   assert_non_null(f);
   size_t n = fread(out, 1, sizeof out - 1, f);
@@ -116,6 +120,7 @@ static void test_import_km_profile(void **st) {
   assert_non_null(strstr(out, "<svg"));
   assert_non_null(strstr(out, "worn area"));
   assert_non_null(strstr(out, "70&#176;"));
+  assert_non_null(strstr(out, "outliers, not used"));
   /* no profile within 1 m */
   assert_int_equal(sh(1, "%s profile --db '%s' --track 1 --at 9.5 --rail left --svg -", rw(), db), 1);
   /* --resample: a cell size or a usage error (exit 2, nothing imported) */
