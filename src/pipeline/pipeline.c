@@ -25,6 +25,7 @@ struct rw_pipeline {
   rw__per_type types[RW_PTYPE_COUNT];
   rw_pt2 *aligned;    /* buffer for the aligned points */
   size_t aligned_cap;
+  size_t wear_cap[RW_PTYPE_COUNT]; /* max_points of types[t].wear */
 };
 
 /* State of one file's import, passed to the record callback. */
@@ -85,6 +86,7 @@ static rw_status per_type(rw_pipeline *p, rw_profile_type t, rw__per_type **out,
     s = rw_nominal_open(t, 0, &h->nom, err);
     if (s == RW_OK) s = rw_fitter_open(h->nom, &p->o.fit, &h->fit, err);
     if (s == RW_OK) s = rw_wear_open(h->nom, &p->o.wear, &h->wear, err);
+    if (s == RW_OK) p->wear_cap[t] = p->o.wear.max_points;
     if (s != RW_OK) {
       rw_fitter_close(h->fit);
       rw_wear_close(h->wear);
@@ -161,6 +163,18 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
     job->stats->fit_failed++;
   *fit_ok = fr.quality != RW_FITQ_FAILED && fr.n_aligned >= 2;
   if (*fit_ok) {
+    /* a denser profile than the wear workspace takes: a handle with room
+    ** for it and half as much again (rare; then reused) */
+    if (fr.n_aligned > p->wear_cap[r->type]) {
+      rw_wear_opts wo = p->o.wear;
+      wo.max_points = fr.n_aligned + fr.n_aligned / 2;
+      rw_wear *bigger = NULL;
+      s = rw_wear_open(h->nom, &wo, &bigger, job->err);
+      if (s != RW_OK) return s;
+      rw_wear_close(h->wear);
+      h->wear = bigger;
+      p->wear_cap[r->type] = wo.max_points;
+    }
     rw_rail_wear w;
     s = rw_wear_rail(h->wear, p->aligned, fr.n_aligned, &w, job->err);
     if (s != RW_OK) return s;

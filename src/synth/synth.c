@@ -513,12 +513,19 @@ rw_status rw_synth_run(const rw_synth_opts *o, rw_synth_progress_cb cb, void *ud
       d0 < 1 || d0 > 31)
     return rw_seterr(err, RW_EINVAL, "rw_synth_run: start date '%s' is not YYYY-MM-DD",
                      o->start_date);
-  if (!(o->length_km > 0.05 && o->length_km <= 1000) || o->campaigns < 1 ||
-      o->campaigns > 100 || !(o->noise_mm >= 0) || !(o->outliers >= 0 && o->outliers < 0.5) ||
-      o->points < 10 || o->points > 100000 || !(o->spacing_m >= 1.0) ||
-      !(o->mgt_per_year >= 0) || !(o->age_mgt >= 0) || !(o->inclination >= 5) ||
-      !(o->interval_months > 0) || o->decimals < 1 || o->decimals > 9)
-    return rw_seterr(err, RW_EINVAL, "rw_synth_run: an option is out of range");
+  const char *bad = NULL;
+  if (!(o->length_km > 0.05 && o->length_km <= 1000)) bad = "length_km (0.05 < X <= 1000)";
+  else if (o->campaigns < 1 || o->campaigns > 100) bad = "campaigns (1..100)";
+  else if (!(o->noise_mm >= 0)) bad = "noise_mm (>= 0)";
+  else if (!(o->outliers >= 0 && o->outliers < 0.5)) bad = "outliers (0 <= X < 0.5)";
+  else if (o->points < 10 || o->points > 100000) bad = "points (10..100000)";
+  else if (!(o->spacing_m >= 1.0)) bad = "spacing_m (>= 1)";
+  else if (!(o->mgt_per_year >= 0)) bad = "mgt_per_year (>= 0)";
+  else if (!(o->age_mgt >= 0)) bad = "age_mgt (>= 0)";
+  else if (!(o->inclination >= 5)) bad = "inclination (1:N, N >= 5)";
+  else if (!(o->interval_months > 0)) bad = "interval_months (> 0)";
+  else if (o->decimals < 1 || o->decimals > 9) bad = "decimals (1..9)";
+  if (bad) return rw_seterr(err, RW_EINVAL, "rw_synth_run: option %s out of range", bad);
   const rw_synth_law *lw = &o->law;
   if (!(lw->top_mm_per_100mgt >= 0) || !(lw->top_low_km >= 0) || !(lw->top_high_km >= 0) ||
       !(lw->corner_mm_km_per_100mgt >= 0) || !(lw->face_ratio >= 0) ||

@@ -168,14 +168,14 @@ static void compare(const char *campaign, const char *truth, rw_fit_mode mode,
                 100 * R->net_le1);
 }
 
-/* Generate 0.45 km of track with npts-point profiles and compare. */
-static void run(int npts, acc_result *R) {
+/* Generate length_km of track with npts-point profiles and compare. */
+static void run_len(int npts, double length_km, acc_result *R) {
   char dir[1100], csv[1200], truth[1200];
   snprintf(dir, sizeof dir, "%s", rwt_tmp("acc-synth"));
   rw_synth_opts so;
   rw_synth_opts_default(&so);
   so.out_dir = dir;
-  so.length_km = 0.45; /* straight, transition, R 1500 of the scaled layout */
+  so.length_km = length_km;
   so.campaigns = 1;
   so.points = npts;
   so.seed = 7;
@@ -184,6 +184,11 @@ static void run(int npts, acc_result *R) {
   snprintf(csv, sizeof csv, "%s/campaign-1.csv", dir);
   snprintf(truth, sizeof truth, "%s/truth-1.csv", dir);
   compare(csv, truth, RW_FIT_UNWORN, R);
+}
+
+/* 0.45 km: straight, transition and R 1500 of the scaled layout. */
+static void run(int npts, acc_result *R) {
+  run_len(npts, 0.45, R);
   assert_true(R->rows >= 290 && R->rows <= 310); /* 0.45 km at 3 m, both rails */
 }
 
@@ -212,6 +217,18 @@ static void test_recording_car_density(void **st) {
   assert_true(R.area_ok >= 0.60);
 }
 
+/* Profiles denser than the wear module's default workspace (4,096 points):
+** the pipeline gives the wear handle room for them, every profile is
+** measured (6,000 points, 0.032 mm). */
+static void test_denser_than_workspace(void **st) {
+  (void)st;
+  acc_result R;
+  run_len(6000, 0.06, &R);
+  assert_true(R.rows >= 38 && R.rows <= 44);
+  /* measured (42 profiles): P90 W1 0.024, W2 0.032 mm */
+  assert_true(R.p90[0] <= 0.05 && R.p90[1] <= 0.05);
+}
+
 /* `ab` mode on the heavily worn demo campaign 3 (fixtures/demo: 250 points,
 ** W2 up to 8 mm): paper 001's worn area, the difference of areas (loss -
 ** gain), is a lower bound on every profile; the loss alone exceeds the
@@ -237,6 +254,7 @@ int main(void) {
       cmocka_unit_test(test_dense_bars),
       cmocka_unit_test(test_recording_car_density),
       cmocka_unit_test(test_ab_lower_bound_demo),
+      cmocka_unit_test(test_denser_than_workspace),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
