@@ -235,9 +235,9 @@ static void golden_density(size_t npts, uint64_t seed, const limits L[NMODE]) {
 static void test_golden_500(void **st) {
   (void)st;
   static const limits L[NMODE] = {
-      /* true-xf: P90 W1 0.076, W2 0.104; area ok 0.81; mean area -0.10 */
+      /* true-xf: P90 W1 0.076, W2 0.103; area ok 0.81; mean area -0.11 */
       {0.05, 0.085, 0.115, 0.77, 0.3},
-      /* unworn: P90 W1 0.077, W2 0.112; area ok 0.67; mean area -0.05 */
+      /* unworn: P90 W1 0.077, W2 0.109; area ok 0.68; mean area -0.07 */
       {0.05, 0.085, 0.125, 0.63, 0.3},
       /* ab: area - truth <= 1 mm^2 for 1.00 (bar B3 met) */
       {0, 0, 0, 0.90, 0},
@@ -248,9 +248,9 @@ static void test_golden_500(void **st) {
 static void test_golden_250(void **st) {
   (void)st;
   static const limits L[NMODE] = {
-      /* true-xf: P90 W1 0.104, W2 0.150; area ok 0.60; mean area -0.11 */
+      /* true-xf: P90 W1 0.104, W2 0.150; area ok 0.62; mean area -0.15 */
       {0.05, 0.115, 0.165, 0.56, 0.3},
-      /* unworn: P90 W1 0.118, W2 0.166; area ok 0.51; mean area -0.09 */
+      /* unworn: P90 W1 0.117, W2 0.164; area ok 0.51; mean area -0.15 */
       {0.05, 0.130, 0.180, 0.47, 0.3},
       /* ab: 1.00 (bar B3 met) */
       {0, 0, 0, 0.90, 0},
