@@ -24,7 +24,8 @@ struct rw_pipeline {
   rw_pipeline_opts o;
   rw__per_type types[RW_PTYPE_COUNT];
   rw_pt2 *aligned;    /* buffer for the aligned points */
-  size_t aligned_cap;
+  rw_pt2 *fallback;   /* the same for the AB fallback fit (swapped in) */
+  size_t aligned_cap; /* of both */
   size_t wear_cap[RW_PTYPE_COUNT]; /* max_points of types[t].wear */
 };
 
@@ -73,6 +74,7 @@ void rw_pipeline_close(rw_pipeline *p) {
     rw_nominal_close(p->types[t].nom);
   }
   free(p->aligned);
+  free(p->fallback);
   free(p);
 }
 
@@ -131,9 +133,14 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
   if (s != RW_OK) return s;
   if (p->aligned_cap < r->n) {
     free(p->aligned);
+    free(p->fallback);
     p->aligned_cap = r->n + r->n / 2;
     p->aligned = malloc(p->aligned_cap * sizeof *p->aligned);
-    if (!p->aligned) {
+    p->fallback = malloc(p->aligned_cap * sizeof *p->fallback);
+    if (!p->aligned || !p->fallback) {
+      free(p->aligned);
+      free(p->fallback);
+      p->aligned = p->fallback = NULL;
       p->aligned_cap = 0;
       return rw_seterr(job->err, RW_ENOMEM, "out of memory");
     }
@@ -142,17 +149,30 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
   rw_fit_mode mode = p->o.fit.mode;
   s = rw_fit_profile(h->fit, r->pts, r->n, &fr, p->aligned, p->aligned_cap, job->err);
   if (s != RW_OK) return s;
-  if (fr.quality == RW_FITQ_FAILED && mode == RW_FIT_UNWORN && p->o.ab_fallback) {
+  /* AB fallback: the unworn fit failed, or its zone does not pin the
+  ** transform (e.g. a profile that ends above the under-head: only the
+  ** vertical side faces are unworn, the height floats) */
+  int ill = fr.quality == RW_FITQ_POOR && fr.reason == RW_FITR_ILL_POSED;
+  if ((fr.quality == RW_FITQ_FAILED || ill) && mode == RW_FIT_UNWORN && p->o.ab_fallback) {
     if (!h->fit_ab) {
       rw_fit_opts ab = p->o.fit;
       ab.mode = RW_FIT_AB;
       s = rw_fitter_open(h->nom, &ab, &h->fit_ab, job->err);
       if (s != RW_OK) return s;
     }
-    s = rw_fit_profile(h->fit_ab, r->pts, r->n, &fr, p->aligned, p->aligned_cap, job->err);
+    rw_fit_result fa;
+    s = rw_fit_profile(h->fit_ab, r->pts, r->n, &fa, p->fallback, p->aligned_cap, job->err);
     if (s != RW_OK) return s;
-    mode = RW_FIT_AB;
-    job->stats->fit_fallback++;
+    /* an ill-posed unworn fit is kept unless the AB fit does better */
+    if (!ill || (fa.quality != RW_FITQ_FAILED &&
+                 !(fa.quality == RW_FITQ_POOR && fa.reason == RW_FITR_ILL_POSED))) {
+      fr = fa;
+      rw_pt2 *t = p->aligned;
+      p->aligned = p->fallback;
+      p->fallback = t;
+      mode = RW_FIT_AB;
+      job->stats->fit_fallback++;
+    }
   }
   map_fit(&fr, mode, sf);
   if (fr.quality == RW_FITQ_GOOD)

@@ -252,6 +252,32 @@ static void test_missing_metadata(void **st_) {
   assert_int_equal(rc, RW_EINVAL);
   assert_non_null(strstr(e.msg, "--campaign"));
   rw_pipeline_close(p);
+  /* given on the command line, it imports.  The benchmark rail (a new UIC60
+  ** head measured down to 38.5 mm below the top) has no under-head slope:
+  ** its unworn zone is the two vertical side faces, which leave the height
+  ** free (fit POOR, ill posed); the pipeline falls back to AB, which reads
+  ** a new rail as unworn */
+  o.import.type = RW_PTYPE_60E1;
+  o.import.side = RW_SIDE_LEFT;
+  snprintf(o.import.line, sizeof o.import.line, "MB");
+  snprintf(o.import.track, sizeof o.import.track, "1");
+  snprintf(o.import.campaign, sizeof o.import.campaign, "MB-1");
+  snprintf(o.import.date, sizeof o.import.date, "2025-01-01");
+  o.import.km = 1.0;
+  assert_int_equal(rw_pipeline_open(st, &o, &p, &e), RW_OK);
+  rw_import_stats s;
+  rc = rw_pipeline_import(p, rwt_fixture("real-profiles/MBench_UIC60_v3.ban"), &s, &e);
+  if (rc) fail_msg("%s", e.msg);
+  assert_int_equal(s.profiles, 1);
+  assert_int_equal(s.fit_fallback, 1);
+  rw_stored_profile sp;
+  assert_int_equal(rw_store_get_profile(st, "MB", "1", RW_SIDE_LEFT, 1.0, NULL, &sp, &e), RW_OK);
+  assert_int_equal(sp.fit.mode, RW_FIT_AB);
+  assert_true(sp.has_wear);
+  assert_near(sp.wear.w1_mm, 0, 0.1);
+  assert_near(sp.wear.w2_mm, 0, 0.1);
+  assert_true(sp.wear.area_total_mm2 < 1.0 && sp.wear.gain_total_mm2 < 1.0);
+  rw_pipeline_close(p);
   rw_store_close(st);
 }
 
