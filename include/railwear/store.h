@@ -38,7 +38,7 @@ extern "C" {
 #endif
 
 /* Schema version this build writes (PRAGMA user_version). */
-#define RW_STORE_SCHEMA_VERSION 1
+#define RW_STORE_SCHEMA_VERSION 2
 
 /* Two profiles are the same location when their km differ by at most this
 ** (1 m, doc/conventions.md). */
@@ -100,6 +100,7 @@ typedef struct rw_stored_fit {
   int64_t n_used;                 /* points the fit used */
   int quality;                    /* fit module's quality code */
   int mode;                       /* fit module's mode code */
+  int reason;                     /* fit module's rw_fit_reason (0 = none) */
 } rw_stored_fit;
 
 /* Wear figures stored with a profile (mm, mm^2; NAN = not measured, stored

@@ -334,8 +334,13 @@ int rw_cmd_profile(int argc, char **argv) {
     rw_cli_json_str(stdout, sp.campaign);
     printf(",\"date\":\"%s\",\"km\":%.4f,\"rail\":\"%s\",\"type\":\"%s\",\"points\":%zu,",
            sp.date, sp.km, rw_store_side_name(rail), sp.type, n);
-    printf("\"fit\":{\"mode\":\"%s\",\"quality\":\"%s\",", sp.fit.mode == RW_FIT_AB ? "ab" : "unworn",
+    printf("\"fit\":{\"mode\":\"%s\",\"quality\":\"%s\",\"reason\":", sp.fit.mode == RW_FIT_AB ? "ab" : "unworn",
            rw_fit_quality_name((rw_fit_quality)sp.fit.quality));
+    if (sp.fit.reason)
+      rw_cli_json_str(stdout, rw_fit_reason_name((rw_fit_reason)sp.fit.reason));
+    else
+      fputs("null", stdout);
+    putchar(',');
     json_num("theta_rad", sp.fit.theta_rad, 1);
     json_num("ty_mm", sp.fit.ty_mm, 1);
     json_num("tz_mm", sp.fit.tz_mm, 1);
@@ -363,10 +368,13 @@ int rw_cmd_profile(int argc, char **argv) {
   } else {
     printf("%s track %s, %s rail, km %.4f, campaign %s (%s), nominal %s, %zu points\n", sp.line,
            sp.track, rw_store_side_name(rail), sp.km, sp.campaign, sp.date, sp.type, n);
-    printf("fit      mode %s, quality %s, rotation %.3f mrad, shift %.3f / %.3f mm, "
+    char why[96] = "";
+    if (sp.fit.reason)
+      snprintf(why, sizeof why, " (%s)", rw_fit_reason_name((rw_fit_reason)sp.fit.reason));
+    printf("fit      mode %s, quality %s%s, rotation %.3f mrad, shift %.3f / %.3f mm, "
            "RMS %.3f mm, %lld inliers of %lld, %zu outliers\n",
            sp.fit.mode == RW_FIT_AB ? "ab" : "unworn",
-           rw_fit_quality_name((rw_fit_quality)sp.fit.quality), 1e3 * sp.fit.theta_rad,
+           rw_fit_quality_name((rw_fit_quality)sp.fit.quality), why, 1e3 * sp.fit.theta_rad,
            sp.fit.ty_mm, sp.fit.tz_mm, sp.fit.rms_mm, (long long)sp.fit.inliers,
            (long long)sp.fit.n_used, no);
     if (sp.has_wear) {

@@ -110,6 +110,7 @@ static void map_fit(const rw_fit_result *r, rw_fit_mode mode, rw_stored_fit *f) 
   f->n_used = (int64_t)r->n_zone;
   f->quality = (int)r->quality;
   f->mode = (int)mode;
+  f->reason = (int)r->reason;
 }
 
 static void map_wear(const rw_rail_wear *w, rw_stored_wear *s) {

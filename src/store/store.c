@@ -98,6 +98,8 @@ static const char *const migrations[RW_STORE_SCHEMA_VERSION] = {
     "  status TEXT NOT NULL, created TEXT NOT NULL,"
     "  UNIQUE(inputs_hash, figure)"
     ") STRICT;",
+    /* 1 -> 2: why a fit is POOR or FAILED (rw_fit_reason; 0 = none) */
+    "ALTER TABLE fit ADD COLUMN reason INTEGER NOT NULL DEFAULT 0;",
 };
 
 /* ---- cached statements ---------------------------------------------------- */
@@ -177,7 +179,8 @@ static const char *const sql_text[S_COUNT] = {
                    "source_line, n) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)",
     [S_PTS_INS] = "INSERT INTO profile_points(profile_id, points) VALUES (?1, ?2)",
     [S_FIT_INS] = "INSERT INTO fit(profile_id, theta_rad, ty_mm, tz_mm, rms_mm, inliers, "
-                  "n_used, quality, mode) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)",
+                  "n_used, quality, mode, reason) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
+                  "?10)",
     [S_WEAR_INS] = "INSERT INTO wear(profile_id, w1_mm, w2_mm, w3_mm, area_gauge_mm2, "
                    "area_field_mm2, area_total_mm2, gain_gauge_mm2, gain_field_mm2, "
                    "gain_total_mm2, flags) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
@@ -203,8 +206,8 @@ static const char *const sql_text[S_COUNT] = {
                      "WHERE c.track_id = ?1 AND p.rail = ?3 AND p.km BETWEEN ?4 - ?5 "
                      "AND ?4 + ?5 ORDER BY c.date DESC, c.name DESC, abs(p.km - ?4), p.km "
                      "LIMIT 1",
-    [S_GET_FIT] = "SELECT theta_rad, ty_mm, tz_mm, rms_mm, inliers, n_used, quality, mode "
-                  "FROM fit WHERE profile_id = ?1",
+    [S_GET_FIT] = "SELECT theta_rad, ty_mm, tz_mm, rms_mm, inliers, n_used, quality, mode, "
+                  "reason FROM fit WHERE profile_id = ?1",
     [S_GET_WEAR] = "SELECT w1_mm, w2_mm, w3_mm, area_gauge_mm2, area_field_mm2, "
                    "area_total_mm2, gain_gauge_mm2, gain_field_mm2, gain_total_mm2, flags "
                    "FROM wear WHERE profile_id = ?1",
@@ -801,6 +804,7 @@ rw_status rw_store_add_profile(rw_store *st, const rw_record *r, const rw_stored
     sqlite3_bind_int64(s, 7, fit->n_used);
     sqlite3_bind_int(s, 8, fit->quality);
     sqlite3_bind_int(s, 9, fit->mode);
+    sqlite3_bind_int(s, 10, fit->reason);
     if ((e = step_done(st, s, err, "insert fit"))) goto broken;
   }
   if (wear) {
@@ -1094,7 +1098,8 @@ rw_status rw_store_get_profile(rw_store *st, const char *line, const char *track
     out->has_fit = 1;
     out->fit = (rw_stored_fit){col_real(s, 0), col_real(s, 1), col_real(s, 2), col_real(s, 3),
                                sqlite3_column_int64(s, 4), sqlite3_column_int64(s, 5),
-                               sqlite3_column_int(s, 6), sqlite3_column_int(s, 7)};
+                               sqlite3_column_int(s, 6), sqlite3_column_int(s, 7),
+                               sqlite3_column_int(s, 8)};
   }
   sqlite3_reset(s);
   if (r != SQLITE_ROW && r != SQLITE_DONE) return db_err(st, err, "get fit");

@@ -77,7 +77,7 @@ static void import_specs(rw_store *st, const char *file, const char *hash, const
     make_points(pts, 12, (double)i);
     rw_record r;
     fill_record(&r, pts, 12, specs[i].km, specs[i].side, file, 10 + 12 * (long)i);
-    rw_stored_fit fit = {0.01, 1.5, -2.0, 0.1, 11, 12, 0, 1};
+    rw_stored_fit fit = {0.01, 1.5, -2.0, 0.1, 11, 12, 0, 1, 0};
     rw_stored_wear w = {specs[i].w1, specs[i].w2, specs[i].w3, NAN, NAN, specs[i].area,
                         0, 0, 0, 0};
     if (rw_store_add_profile(st, &r, &fit, &w, NULL, &e) != RW_OK)
@@ -240,7 +240,7 @@ static void test_migration_and_versions(void **state) {
   assert_int_equal(rw_store_opened_version(st), 0);
   rw_store_close(st);
   db = raw_open(path);
-  assert_int_equal(raw_int(db, "PRAGMA user_version"), 1);
+  assert_int_equal(raw_int(db, "PRAGMA user_version"), RW_STORE_SCHEMA_VERSION);
   assert_int_equal(raw_int(db, "SELECT count(*) FROM notes"), 1);
   assert_int_equal(raw_int(db, "SELECT count(*) FROM sqlite_master WHERE name = 'profile'"), 1);
   /* reopening at the current version migrates nothing */
@@ -258,6 +258,38 @@ static void test_migration_and_versions(void **state) {
   assert_non_null(strstr(e.msg, "7"));
   db = raw_open(path);
   assert_int_equal(raw_int(db, "PRAGMA user_version"), 7);
+  sqlite3_close(db);
+  /* a version-1 database (before fit.reason) with a stored fit: migrated
+  ** to 2, the row kept, its reason 0 */
+  path = fresh_db("store_v1.sqlite");
+  assert_int_equal(rw_store_open(path, 0, &st, &e), RW_OK);
+  int already = 0;
+  assert_int_equal(rw_store_begin_import(st, &(rw_import_source){"v1.csv", "hash-v1", "C1",
+                                                                  "2024-03-15", "DEMO-1", "1",
+                                                                  NULL, NULL, NULL},
+                                         &already, &e),
+                   RW_OK);
+  rw_pt2 two[2] = {{0, 0}, {1, 0}};
+  rw_record r;
+  fill_record(&r, two, 2, 1.0, RW_SIDE_LEFT, "v1.csv", 2);
+  rw_stored_fit fit = {0.01, 0.5, -0.5, 0.1, 2, 2, 1, 1, 6};
+  assert_int_equal(rw_store_add_profile(st, &r, &fit, NULL, NULL, &e), RW_OK);
+  assert_int_equal(rw_store_commit_import(st, &e), RW_OK);
+  rw_store_close(st);
+  db = raw_open(path);
+  assert_int_equal(sqlite3_exec(db, "ALTER TABLE fit DROP COLUMN reason; "
+                                    "PRAGMA user_version = 1;", NULL, NULL, NULL),
+                   SQLITE_OK);
+  sqlite3_close(db);
+  assert_int_equal(rw_store_open(path, 0, &st, &e), RW_OK);
+  assert_int_equal(rw_store_opened_version(st), 1);
+  rw_stored_profile sp;
+  assert_int_equal(rw_store_get_profile(st, NULL, "1", RW_SIDE_LEFT, 1.0, "C1", &sp, &e), RW_OK);
+  assert_true(sp.has_fit && sp.fit.quality == 1 && sp.fit.reason == 0);
+  assert_near(sp.fit.ty_mm, 0.5, 1e-12);
+  rw_store_close(st);
+  db = raw_open(path);
+  assert_int_equal(raw_int(db, "PRAGMA user_version"), RW_STORE_SCHEMA_VERSION);
   sqlite3_close(db);
   /* read-only on a missing or old file is an error, never a creation */
   const char *missing = fresh_db("store_missing.sqlite");
@@ -291,7 +323,7 @@ static void test_reopen_and_reimport(void **state) {
   rw_store_close(st);
   rw_error e;
   assert_int_equal(rw_store_open(p, 0, &st, &e), RW_OK);
-  assert_int_equal(rw_store_opened_version(st), 1);
+  assert_int_equal(rw_store_opened_version(st), RW_STORE_SCHEMA_VERSION);
   char *before = dump_db(p);
   /* the same content hash again (even under another file name) is a no-op */
   rw_import_source src = source("copy-of-a.csv", "hash-a", "C1", "2024-03-15");
@@ -396,7 +428,7 @@ static void test_half_written_profile(void **state) {
   rw_pt2 pts[12];
   make_points(pts, 12, 0);
   rw_record r;
-  rw_stored_fit fit = {0, 0, 0, 0.1, 12, 12, 0, 0};
+  rw_stored_fit fit = {0, 0, 0, 0.1, 12, 12, 0, 0, 0};
   rw_stored_wear w = {1, 1, 1, 1, 1, 1, 0, 0, 0, 0};
   fill_record(&r, pts, 12, 4.0, RW_SIDE_LEFT, "b.csv", 2);
   assert_int_equal(rw_store_add_profile(st, &r, &fit, &w, NULL, &e), RW_OK);
@@ -496,7 +528,7 @@ static void test_points_roundtrip(void **state) {
   assert_int_equal(rw_store_begin_import(st, &src, &already, &e), RW_OK);
   rw_record r;
   fill_record(&r, pts, N, 2.501, RW_SIDE_RIGHT, "p.csv", 42);
-  rw_stored_fit fit = {0.0123456789, -3.25, 7.5, 0.042, 480, 495, 2, 3};
+  rw_stored_fit fit = {0.0123456789, -3.25, 7.5, 0.042, 480, 495, 2, 3, 7};
   rw_stored_wear w = {1.25, NAN, 0.75, 12.5, 3.5, 16.0, 0.25, 0.5, 0.75, 5};
   int64_t id = 0;
   assert_int_equal(rw_store_add_profile(st, &r, &fit, &w, &id, &e), RW_OK);
@@ -523,7 +555,7 @@ static void test_points_roundtrip(void **state) {
                                                                   NULL, NULL, NULL},
                                          &already, &e),
                    RW_OK);
-  rw_stored_fit failed = {NAN, NAN, NAN, NAN, 0, 0, 9, 1};
+  rw_stored_fit failed = {NAN, NAN, NAN, NAN, 0, 0, 9, 1, 4};
   rw_stored_wear none = {NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, 0};
   fill_record(&r, pts, 20, 7.0, RW_SIDE_LEFT, "q.csv", 2);
   assert_int_equal(rw_store_add_profile(st, &r, &failed, &none, NULL, &e), RW_OK);
@@ -531,7 +563,7 @@ static void test_points_roundtrip(void **state) {
   rw_stored_profile fp;
   assert_int_equal(rw_store_get_profile(st, NULL, "1", RW_SIDE_LEFT, 7.0, "C1", &fp, &e), RW_OK);
   assert_true(fp.has_fit && isnan(fp.fit.theta_rad) && isnan(fp.fit.rms_mm) &&
-              fp.fit.quality == 9);
+              fp.fit.quality == 9 && fp.fit.reason == 4);
   assert_true(fp.has_wear && isnan(fp.wear.w1_mm) && isnan(fp.wear.area_total_mm2));
 
   /* the BLOB is little-endian y0 z0 y1 z1 ..., 16 bytes a point */

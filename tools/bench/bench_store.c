@@ -54,7 +54,7 @@ static int import_campaign(rw_store *st, const char *name, const char *date, lon
     r.n = npts;
     r.source = name;
     r.source_line = 2 + (long)npts * i;
-    rw_stored_fit fit = {0.001, 0.2, -0.3, 0.05, (int64_t)npts - 3, (int64_t)npts, 0, 1};
+    rw_stored_fit fit = {0.001, 0.2, -0.3, 0.05, (int64_t)npts - 3, (int64_t)npts, 0, 1, 0};
     double w = 0.5 + 0.001 * (double)(i % 1000) + growth;
     rw_stored_wear wear = {w, 0.5 * w, 0.7 * w, 10 * w, 5 * w, 15 * w, 0, 0, 0, 0};
     if (rw_store_add_profile(st, &r, &fit, &wear, NULL, &e)) {
