@@ -93,8 +93,12 @@ enum {
                              ** shape (wheel flange) */
   RW_ORIENT_Y_UNKNOWN = 16,  /* nothing told the gauge side: the file's
                              ** lateral sense was kept as it is */
-  RW_ORIENT_Z_DETECTED = 32  /* vertical sense fixed by the shape (rail head
+  RW_ORIENT_Z_DETECTED = 32, /* vertical sense fixed by the shape (rail head
                              ** convex upwards, wheel flange downwards) */
+  RW_ORIENT_Y_ASSUMED = 64   /* with Y_DETECTED: the lateral sense follows
+                             ** from the rail's side and the MiniProf
+                             ** convention (doc/formats.md), an assumption
+                             ** about how the instrument was set up */
 };
 
 /* Per-file metadata.  Strings are "" when the file does not give them. */

@@ -45,6 +45,9 @@ typedef struct rw_import_stats {
   long rails, wheels;
   long fit_good, fit_poor, fit_failed; /* rail fit verdicts */
   long fit_fallback;     /* rails fitted in AB mode after an UNWORN failure */
+  long mirrored_y;       /* rails that fitted only mirrored in y: their
+                         ** lateral sense was assumed (MiniProf convention)
+                         ** or unknown; stored mirrored (doc/pipeline.md) */
   double seconds;        /* wall time of the file */
   char hash_hex[33];
   char campaign[RW_NAME_MAX];

@@ -54,6 +54,9 @@ typedef struct rw_record {
   size_t n;
   const char *source;          /* file name */
   long source_line;            /* line where the profile starts in the file */
+  unsigned orient;             /* RW_ORIENT_* (railwear/io.h) the importer
+                               ** applied to this profile; 0 when built by
+                               ** hand */
 } rw_record;
 
 #ifdef __cplusplus

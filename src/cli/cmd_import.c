@@ -187,9 +187,9 @@ int rw_cmd_import(int argc, char **argv) {
       rw_cli_json_str(stdout, s.campaign);
       printf(",\"already\":%s,\"profiles\":%ld,\"rails\":%ld,\"wheels\":%ld,"
              "\"fit_good\":%ld,\"fit_poor\":%ld,\"fit_failed\":%ld,\"fit_ab_fallback\":%ld,"
-             "\"seconds\":%.3f,\"hash\":\"%s\"}\n",
+             "\"mirrored_y\":%ld,\"seconds\":%.3f,\"hash\":\"%s\"}\n",
              s.already ? "true" : "false", s.profiles, s.rails, s.wheels, s.fit_good,
-             s.fit_poor, s.fit_failed, s.fit_fallback, s.seconds, s.hash_hex);
+             s.fit_poor, s.fit_failed, s.fit_fallback, s.mirrored_y, s.seconds, s.hash_hex);
     } else if (s.already) {
       printf("%s: already imported (same content), skipped\n", argv[i]);
     } else {
@@ -198,6 +198,12 @@ int rw_cmd_import(int argc, char **argv) {
              argv[i], s.campaign, s.profiles, s.rails, s.wheels, s.fit_good, s.fit_poor,
              s.fit_failed, s.fit_fallback ? " (some fitted in ab mode)" : "",
              s.seconds > 0 ? s.profiles / s.seconds : 0.0);
+      if (s.mirrored_y)
+        fprintf(stderr,
+                "railwear import: %s: %ld rail profile(s) fitted only mirrored in y (gauge "
+                "side on the other hand than the side and the MiniProf convention say); "
+                "stored mirrored; --mirror-y yes|no fixes it for the file\n",
+                argv[i], s.mirrored_y);
     }
     if (!isnan(mgt_per_year)) {
       /* the tonnage belongs to the file's track */

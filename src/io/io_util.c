@@ -301,7 +301,7 @@ unsigned rw__orient(rw_pt2 *pts, size_t n, const rw__orient_in *in) {
     fl |= RW_ORIENT_Y_DETECTED;
   } else if (in->side_mirrors_y && in->side != RW_SIDE_UNKNOWN) {
     my = in->side == RW_SIDE_RIGHT;
-    fl |= RW_ORIENT_Y_DETECTED;
+    fl |= RW_ORIENT_Y_DETECTED | RW_ORIENT_Y_ASSUMED;
   } else {
     fl |= RW_ORIENT_Y_UNKNOWN;
   }

@@ -216,7 +216,8 @@ static rw_status mp_emit(mp *p, rw_error *err) {
                       .mirror_z = o->mirror_z,
                       .side_mirrors_y = 1,
                       .detect_z = 1};
-  c->info->orient |= rw__orient(p->pts.p, p->pts.n, &oi);
+  r.orient = rw__orient(p->pts.p, p->pts.n, &oi);
+  c->info->orient |= r.orient;
   if (r.kind == RW_KIND_WHEEL) {
     /* MiniProf measures a wheel from its inner (flange-back) face, x = 0
     ** (EN 15313's reference: the tread datum lies 70 mm from that face).
@@ -506,7 +507,8 @@ rw_status rw__simpack_read(rw__ctx *c, rw__lr *lr, rw_error *err) {
   rec.source_line = start;
   rw__orient_in oi = {.kind = rec.kind, .side = o->side, .mirror_y = o->mirror_y,
                       .mirror_z = o->mirror_z, .side_mirrors_y = 0, .detect_z = 1};
-  c->info->orient |= rw__orient(pts.p, pts.n, &oi);
+  rec.orient = rw__orient(pts.p, pts.n, &oi);
+  c->info->orient |= rec.orient;
   rec.pts = pts.p;
   rec.n = pts.n;
   s = rw__emit(c, &rec, err);

@@ -154,7 +154,8 @@ static rw_status finish_profile(rcsv *p, rw_error *err) {
                                                                 : RW_MIRROR_NO;
   if (o->kind == RW_KIND_WHEEL) oi.kind = RW_KIND_WHEEL;
   r->kind = oi.kind;
-  p->c->info->orient |= rw__orient(p->pts.p, p->pts.n, &oi);
+  r->orient = rw__orient(p->pts.p, p->pts.n, &oi);
+  p->c->info->orient |= r->orient;
   r->pts = p->pts.p;
   r->n = p->pts.n;
   return rw__emit(p->c, r, err);

@@ -25,7 +25,8 @@ struct rw_pipeline {
   rw__per_type types[RW_PTYPE_COUNT];
   rw_pt2 *aligned;    /* buffer for the aligned points */
   rw_pt2 *fallback;   /* the same for the AB fallback fit (swapped in) */
-  size_t aligned_cap; /* of both */
+  rw_pt2 *flip;       /* a profile mirrored in y (lateral sense retry) */
+  size_t aligned_cap; /* of all three */
   size_t wear_cap[RW_PTYPE_COUNT]; /* max_points of types[t].wear */
 };
 
@@ -75,6 +76,7 @@ void rw_pipeline_close(rw_pipeline *p) {
   }
   free(p->aligned);
   free(p->fallback);
+  free(p->flip);
   free(p);
 }
 
@@ -126,35 +128,21 @@ static void map_wear(const rw_rail_wear *w, rw_stored_wear *s) {
   s->flags = (int64_t)w->flags;
 }
 
-/* Fit and measure one rail profile; *fit_ok = 0 when no usable fit. */
-static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *r,
-                                 rw_stored_fit *sf, rw_stored_wear *sw, int *fit_ok) {
-  rw__per_type *h;
-  rw_status s = per_type(p, r->type, &h, job->err);
-  if (s != RW_OK) return s;
-  if (p->aligned_cap < r->n) {
-    free(p->aligned);
-    free(p->fallback);
-    p->aligned_cap = r->n + r->n / 2;
-    p->aligned = malloc(p->aligned_cap * sizeof *p->aligned);
-    p->fallback = malloc(p->aligned_cap * sizeof *p->fallback);
-    if (!p->aligned || !p->fallback) {
-      free(p->aligned);
-      free(p->fallback);
-      p->aligned = p->fallback = NULL;
-      p->aligned_cap = 0;
-      return rw_seterr(job->err, RW_ENOMEM, "out of memory");
-    }
-  }
-  rw_fit_result fr;
-  rw_fit_mode mode = p->o.fit.mode;
-  s = rw_fit_profile(h->fit, r->pts, r->n, &fr, p->aligned, p->aligned_cap, job->err);
+/* Fit pts[0..n-1] in the configured mode, with the AB fallback (module
+** doc above); the aligned points end in p->aligned.  *fell_back = 1 when
+** the AB fit was taken. */
+static rw_status fit_with_fallback(rw_pipeline *p, rw__job *job, rw__per_type *h,
+                                   const rw_pt2 *pts, size_t n, rw_fit_result *fr,
+                                   rw_fit_mode *mode, int *fell_back) {
+  *mode = p->o.fit.mode;
+  *fell_back = 0;
+  rw_status s = rw_fit_profile(h->fit, pts, n, fr, p->aligned, p->aligned_cap, job->err);
   if (s != RW_OK) return s;
   /* AB fallback: the unworn fit failed, or its zone does not pin the
   ** transform (e.g. a profile that ends above the under-head: only the
   ** vertical side faces are unworn, the height floats) */
-  int ill = fr.quality == RW_FITQ_POOR && fr.reason == RW_FITR_ILL_POSED;
-  if ((fr.quality == RW_FITQ_FAILED || ill) && mode == RW_FIT_UNWORN && p->o.ab_fallback) {
+  int ill = fr->quality == RW_FITQ_POOR && fr->reason == RW_FITR_ILL_POSED;
+  if ((fr->quality == RW_FITQ_FAILED || ill) && *mode == RW_FIT_UNWORN && p->o.ab_fallback) {
     if (!h->fit_ab) {
       rw_fit_opts ab = p->o.fit;
       ab.mode = RW_FIT_AB;
@@ -162,19 +150,74 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
       if (s != RW_OK) return s;
     }
     rw_fit_result fa;
-    s = rw_fit_profile(h->fit_ab, r->pts, r->n, &fa, p->fallback, p->aligned_cap, job->err);
+    s = rw_fit_profile(h->fit_ab, pts, n, &fa, p->fallback, p->aligned_cap, job->err);
     if (s != RW_OK) return s;
     /* an ill-posed unworn fit is kept unless the AB fit does better */
     if (!ill || (fa.quality != RW_FITQ_FAILED &&
                  !(fa.quality == RW_FITQ_POOR && fa.reason == RW_FITR_ILL_POSED))) {
-      fr = fa;
+      *fr = fa;
       rw_pt2 *t = p->aligned;
       p->aligned = p->fallback;
       p->fallback = t;
-      mode = RW_FIT_AB;
-      job->stats->fit_fallback++;
+      *mode = RW_FIT_AB;
+      *fell_back = 1;
     }
   }
+  return RW_OK;
+}
+
+/* Fit and measure one rail profile; *fit_ok = 0 when no usable fit.
+** *mirrored = 1 when only the profile mirrored in y fitted: its points are
+** then in p->flip (the ones to store). */
+static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *r,
+                                 rw_stored_fit *sf, rw_stored_wear *sw, int *fit_ok,
+                                 int *mirrored) {
+  rw__per_type *h;
+  *mirrored = 0;
+  rw_status s = per_type(p, r->type, &h, job->err);
+  if (s != RW_OK) return s;
+  if (p->aligned_cap < r->n) {
+    free(p->aligned);
+    free(p->fallback);
+    free(p->flip);
+    p->aligned_cap = r->n + r->n / 2;
+    p->aligned = malloc(p->aligned_cap * sizeof *p->aligned);
+    p->fallback = malloc(p->aligned_cap * sizeof *p->fallback);
+    p->flip = malloc(p->aligned_cap * sizeof *p->flip);
+    if (!p->aligned || !p->fallback || !p->flip) {
+      free(p->aligned);
+      free(p->fallback);
+      free(p->flip);
+      p->aligned = p->fallback = p->flip = NULL;
+      p->aligned_cap = 0;
+      return rw_seterr(job->err, RW_ENOMEM, "out of memory");
+    }
+  }
+  rw_fit_result fr;
+  rw_fit_mode mode;
+  int fb;
+  s = fit_with_fallback(p, job, h, r->pts, r->n, &fr, &mode, &fb);
+  if (s != RW_OK) return s;
+  /* the lateral sense was only assumed (MiniProf convention) or is unknown,
+  ** and no fit holds: try the profile mirrored in y (and reversed, to run
+  ** field -> gauge again); take it when it fits */
+  if (fr.quality == RW_FITQ_FAILED && (r->orient & (RW_ORIENT_Y_ASSUMED | RW_ORIENT_Y_UNKNOWN))) {
+    for (size_t i = 0; i < r->n; i++)
+      p->flip[r->n - 1 - i] = (rw_pt2){-r->pts[i].y, r->pts[i].z};
+    rw_fit_result f2;
+    rw_fit_mode m2;
+    int fb2;
+    s = fit_with_fallback(p, job, h, p->flip, r->n, &f2, &m2, &fb2);
+    if (s != RW_OK) return s;
+    if (f2.quality != RW_FITQ_FAILED) {
+      fr = f2;
+      mode = m2;
+      fb = fb2;
+      *mirrored = 1;
+      job->stats->mirrored_y++;
+    }
+  }
+  if (fb) job->stats->fit_fallback++;
   map_fit(&fr, mode, sf);
   if (fr.quality == RW_FITQ_GOOD)
     job->stats->fit_good++;
@@ -209,7 +252,7 @@ static int on_record(void *ud, const rw_record *r) {
   rw_pipeline *p = job->p;
   rw_stored_fit sf;
   rw_stored_wear sw;
-  int fit_ok = 0;
+  int fit_ok = 0, mirrored = 0;
   rw_status s = RW_OK;
   if (r->kind == RW_KIND_RAIL) {
     job->stats->rails++;
@@ -218,10 +261,17 @@ static int on_record(void *ud, const rw_record *r) {
                     "%s:%ld: no rail type for this profile (give --rail-type, e.g. 54E1)",
                     r->source ? r->source : "?", r->source_line);
     } else {
-      s = fit_and_measure(p, job, r, &sf, &sw, &fit_ok);
+      s = fit_and_measure(p, job, r, &sf, &sw, &fit_ok, &mirrored);
     }
   } else {
     job->stats->wheels++;
+  }
+  rw_record rm; /* the profile as fitted: mirrored in y when that fitted */
+  if (mirrored) {
+    rm = *r;
+    rm.pts = p->flip;
+    rm.orient ^= RW_ORIENT_MIRRORED_Y;
+    r = &rm;
   }
   if (s == RW_OK)
     s = rw_store_add_profile(p->st, r, r->kind == RW_KIND_RAIL ? &sf : NULL,

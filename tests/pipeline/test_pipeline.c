@@ -281,11 +281,57 @@ static void test_missing_metadata(void **st_) {
   rw_store_close(st);
 }
 
+/* The lateral sense of a MiniProf rail follows from its side and an assumed
+** instrument convention (doc/formats.md).  The real averaged high-rail
+** profile avg_HR.BAN (crown and gauge side only, gauge face at +X) does
+** not fit when declared a right rail (mirrored by the convention, its
+** gauge face lands on the field side); the pipeline then tries the
+** profile mirrored back, which fits, stores that and counts it.  Declared
+** left, it fits at once, to the same figures. */
+static void import_hr(rw_side side, const char *db, rw_import_stats *s, rw_stored_profile *sp) {
+  rw_store *st = fresh_store(db);
+  rw_pipeline_opts o;
+  rw_pipeline_opts_init(&o);
+  o.import.type = RW_PTYPE_54E1;
+  o.import.side = side;
+  snprintf(o.import.line, sizeof o.import.line, "HR");
+  snprintf(o.import.track, sizeof o.import.track, "1");
+  snprintf(o.import.campaign, sizeof o.import.campaign, "HR-1");
+  snprintf(o.import.date, sizeof o.import.date, "2025-01-01");
+  o.import.km = 2.0;
+  rw_pipeline *p;
+  rw_error e;
+  assert_int_equal(rw_pipeline_open(st, &o, &p, &e), RW_OK);
+  if (rw_pipeline_import(p, rwt_fixture("real-profiles/avg_HR.BAN"), s, &e)) fail_msg("%s", e.msg);
+  assert_int_equal(rw_store_get_profile(st, "HR", "1", side, 2.0, NULL, sp, &e), RW_OK);
+  rw_pipeline_close(p);
+  rw_store_close(st);
+}
+
+static void test_lateral_sense_retry(void **st_) {
+  (void)st_;
+  rw_import_stats sr, sl;
+  rw_stored_profile pr, pl;
+  import_hr(RW_SIDE_RIGHT, "pipe_hr_right.sqlite", &sr, &pr);
+  import_hr(RW_SIDE_LEFT, "pipe_hr_left.sqlite", &sl, &pl);
+  assert_int_equal(sr.mirrored_y, 1);
+  assert_int_equal(sl.mirrored_y, 0);
+  assert_int_equal(sr.fit_failed, 0);
+  assert_int_equal(sl.fit_failed, 0);
+  assert_true(pr.has_wear && pl.has_wear);
+  assert_near(pr.wear.w1_mm, pl.wear.w1_mm, 1e-9);
+  assert_near(pr.wear.w2_mm, pl.wear.w2_mm, 1e-9);
+  assert_near(pr.wear.area_total_mm2, pl.wear.area_total_mm2, 1e-9);
+  /* a worn high rail: more loss on the gauge side than on the field side */
+  assert_true(pl.wear.area_gauge_mm2 > pl.wear.area_field_mm2);
+}
+
 int main(void) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_import_fit_measure_store),
       cmocka_unit_test(test_bad_files_roll_back),
       cmocka_unit_test(test_missing_metadata),
+      cmocka_unit_test(test_lateral_sense_retry),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
 }
