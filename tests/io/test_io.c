@@ -346,7 +346,10 @@ static void test_miniprof_metadata(void **st) {
   }
   assert_int_equal(fi.orient, RW_ORIENT_MIRRORED_Y | RW_ORIENT_MIRRORED_Z |
                                   RW_ORIENT_REVERSED | RW_ORIENT_Y_DETECTED |
-                                  RW_ORIENT_Z_DETECTED);
+                                  RW_ORIENT_Z_DETECTED | RW_ORIENT_Y_ASSUMED);
+  /* the record carries its own flags: the lateral sense came from the
+  ** side (the MiniProf convention), an assumption */
+  assert_int_equal(r->orient, fi.orient);
   got_free(&g);
 }
 
