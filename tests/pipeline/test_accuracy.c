@@ -25,55 +25,9 @@
 #include "railwear/store.h"
 #include "railwear/synth.h"
 #include "rwtest.h"
+#include "synth_truth.h"
 
 enum { NFIG = 4 }; /* W1, W2, area_total, gain_total */
-
-typedef struct truth_row {
-  double km;
-  int rail; /* 1 left, 2 right (the store's encoding) */
-  double fig[NFIG];
-} truth_row;
-
-/* Column index of name in the comma-separated header h (-1 if none). */
-static int col_of(char *h, const char *name) {
-  int k = 0;
-  for (char *t = strtok(h, ",\n"); t; t = strtok(NULL, ",\n"), k++)
-    if (!strcmp(t, name)) return k;
-  return -1;
-}
-
-static size_t read_truth(const char *path, truth_row *rows, size_t cap) {
-  FILE *f = fopen(path, "r");
-  if (!f) fail_msg("cannot open %s", path);
-  char line[4096];
-  int c_km = -1, c_rail = -1, c_fig[NFIG] = {-1, -1, -1, -1};
-  size_t n = 0;
-  while (fgets(line, sizeof line, f)) {
-    if (line[0] == '#') continue;
-    if (c_km < 0) { /* header */
-      static const char *names[NFIG] = {"w1_mm", "w2_mm", "area_total_mm2",
-                                        "gain_total_mm2"};
-      char tmp[4096];
-      strcpy(tmp, line), c_km = col_of(tmp, "km");
-      strcpy(tmp, line), c_rail = col_of(tmp, "rail");
-      for (int j = 0; j < NFIG; j++) strcpy(tmp, line), c_fig[j] = col_of(tmp, names[j]);
-      assert_true(c_km >= 0 && c_rail >= 0);
-      for (int j = 0; j < NFIG; j++) assert_true(c_fig[j] >= 0);
-      continue;
-    }
-    assert_true(n < cap);
-    truth_row *r = &rows[n++];
-    int k = 0;
-    for (char *t = strtok(line, ",\n"); t; t = strtok(NULL, ",\n"), k++) {
-      if (k == c_km) r->km = atof(t);
-      if (k == c_rail) r->rail = strcmp(t, "left") ? 2 : 1;
-      for (int j = 0; j < NFIG; j++)
-        if (k == c_fig[j]) r->fig[j] = !strcmp(t, "nan") ? NAN : atof(t);
-    }
-  }
-  fclose(f);
-  return n;
-}
 
 static int cmp_dbl(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
@@ -113,8 +67,12 @@ static void compare(const char *campaign, const char *truth, rw_fit_mode mode,
   rw_pipeline_close(p);
   rw_store_close(st);
 
-  static truth_row tr[400];
-  size_t nt = read_truth(truth, tr, 400);
+  static st_row tr[400];
+  st_header th;
+  size_t nt = st_read(truth, tr, 400, &th);
+  static const char *names[NFIG] = {"w1_mm", "w2_mm", "area_total_mm2", "gain_total_mm2"};
+  int col[NFIG];
+  for (int j = 0; j < NFIG; j++) assert_true((col[j] = st_col(&th, names[j])) >= 0);
 
   sqlite3 *q;
   assert_int_equal(sqlite3_open_v2(db, &q, SQLITE_OPEN_READONLY, NULL), SQLITE_OK);
@@ -131,19 +89,21 @@ static void compare(const char *campaign, const char *truth, rw_fit_mode mode,
   while (sqlite3_step(s) == SQLITE_ROW) {
     double km = sqlite3_column_double(s, 0);
     int rail = sqlite3_column_int(s, 1);
-    const truth_row *t = NULL;
-    for (size_t i = 0; i < nt && !t; i++)
-      if (tr[i].rail == rail && fabs(tr[i].km - km) < 5e-5) t = &tr[i];
-    assert_non_null(t);
+    const st_row *row = NULL;
+    for (size_t i = 0; i < nt && !row; i++)
+      if (tr[i].right == (rail == 2) && fabs(tr[i].km - km) < 5e-5) row = &tr[i];
+    assert_non_null(row);
+    double fig[NFIG];
+    for (int j = 0; j < NFIG; j++) fig[j] = row->v[col[j]];
     R->rows++;
     for (int j = 0; j < NFIG; j++) {
-      if (sqlite3_column_type(s, 2 + j) == SQLITE_NULL || isnan(t->fig[j])) continue;
-      err[j][R->n[j]++] = sqlite3_column_double(s, 2 + j) - t->fig[j];
+      if (sqlite3_column_type(s, 2 + j) == SQLITE_NULL || isnan(fig[j])) continue;
+      err[j][R->n[j]++] = sqlite3_column_double(s, 2 + j) - fig[j];
     }
     double loss = sqlite3_column_double(s, 4), gain = sqlite3_column_double(s, 5);
-    ok += fabs(loss - t->fig[2]) <= fmax(1.0, 0.02 * t->fig[2]);
-    le1 += loss - t->fig[2] <= 1.0;
-    net1 += (loss - gain) - (t->fig[2] - t->fig[3]) <= 1.0;
+    ok += fabs(loss - fig[2]) <= fmax(1.0, 0.02 * fig[2]);
+    le1 += loss - fig[2] <= 1.0;
+    net1 += (loss - gain) - (fig[2] - fig[3]) <= 1.0;
   }
   sqlite3_finalize(s);
   sqlite3_close(q);

@@ -12,6 +12,7 @@
 #include "railwear/measure.h"
 #include "railwear/synth.h"
 #include "rwtest.h"
+#include "synth_truth.h"
 
 /* ---- closed forms ---------------------------------------------------------- */
 
@@ -189,36 +190,21 @@ static void test_deterministic(void **st) {
   assert_false(same_file(p1, p2));
 }
 
-/* One truth row. */
-typedef struct trow {
-  double km;
-  int right;
-  char role[16];
-  double v[24]; /* columns by index as in the file (text columns unused) */
-} trow;
-
-static size_t read_truth(const char *path, trow *rows, size_t cap) {
-  FILE *f = fopen(path, "r");
-  assert_non_null(f);
-  char line[4096];
-  size_t n = 0;
-  while (fgets(line, sizeof line, f) && n < cap) {
-    if (line[0] == '#' || !strncmp(line, "km,", 3)) continue;
-    trow *r = &rows[n++];
-    int col = 0;
-    for (char *tok = strtok(line, ",\n"); tok; tok = strtok(NULL, ",\n"), col++) {
-      if (col == 1) r->right = !strcmp(tok, "right");
-      else if (col == 3) snprintf(r->role, sizeof r->role, "%s", tok);
-      else if (col < 24) r->v[col] = atof(tok);
-    }
-    assert_int_equal(col, 23);
-    r->km = r->v[0];
-  }
-  fclose(f);
-  return n;
-}
 enum { C_CURV = 4, C_THETA = 6, C_TY, C_TZ, C_TOP, C_CORNER, C_FACE, C_FLOW, C_W1, C_W2,
        C_W3, C_AG, C_AF, C_AT, C_GG, C_GF, C_GT, C_NOUT };
+
+/* Truth rows (tests/synth_truth.h): 23 columns, read by the C_* positions
+** above (checked against the header names). */
+typedef st_row trow;
+
+static size_t read_truth(const char *path, trow *rows, size_t cap) {
+  st_header h;
+  size_t n = st_read(path, rows, cap, &h);
+  assert_int_equal(h.ncol, 23);
+  assert_int_equal(st_col(&h, "curv_per_km"), C_CURV);
+  assert_int_equal(st_col(&h, "n_outliers"), C_NOUT);
+  return n;
+}
 
 typedef struct imp {
   trow *rows;
