@@ -155,6 +155,10 @@ rw_status rw_wear_open(const rw_nominal *nom, const rw_wear_opts *opts,
 /* Free the handle.  NULL is a no-op. */
 void rw_wear_close(rw_wear *w);
 
+/* Points a profile may have at most: the workspace's capacity
+** (rw_wear_opts.max_points).  0 for NULL. */
+size_t rw_wear_capacity(const rw_wear *w);
+
 /* The nominal points the figures use (nominal frame, mm) and their arc
 ** lengths on the nominal: which = RW_NP_CROWN, RW_NP_SLOPE45 (the W3 point
 ** at w3_angle_deg), RW_NP_SLOPE70 (gauge bound), RW_NP_FIELD70 (field

@@ -974,10 +974,10 @@ rw_status rw_fit_profile(rw_fitter *f, const rw_pt2 *pts, size_t n,
     set_quality(res, RW_FITQ_FAILED, RW_FITR_TOO_FEW_POINTS);
     goto output;
   }
-  /* resampling (optional, PCL uniform sampling): the candidates for steps
-  ** 3-4 in f->cand; f->keep is free again here */
+  /* resampling (optional, PCL uniform sampling): the kept indices left for
+  ** steps 3-4 in cand[0..nc) (NULL: all of them); f->keep is free again */
   size_t nc = nk;
-  for (size_t k = 0; k < nk; k++) f->cand[k] = k;
+  const size_t *cand = NULL;
   if (o->resample_mm > 0) {
     size_t nkeep = 0;
     st = rw__pcl_uniform_sample(f->pcl, f->kept, nk, o->resample_mm, f->keep, &nkeep, err);
@@ -986,13 +986,15 @@ rw_status rw_fit_profile(rw_fitter *f, const rw_pt2 *pts, size_t n,
       nc = 0;
       for (size_t k = 0; k < nk; k++)
         if (f->keep[k]) f->cand[nc++] = k;
+      cand = f->cand;
     }
   }
   /* even subsample */
   size_t nu = nc;
   if (o->max_fit_points > 0 && nc > o->max_fit_points) nu = o->max_fit_points;
   for (size_t j = 0; j < nu; j++) {
-    size_t k = f->cand[nu == nc ? j : (size_t)(((double)j + 0.5) * (double)nc / (double)nu)];
+    size_t c = nu == nc ? j : (size_t)(((double)j + 0.5) * (double)nc / (double)nu);
+    size_t k = cand ? cand[c] : c;
     f->used_idx[j] = k;
     f->used[j] = f->kept[k];
     f->flags[f->kept_idx[k]] |= RW_FITPT_USED;

@@ -205,6 +205,8 @@ static double head_gauge_y(const rw_wear *w, double zg) {
   return best;
 }
 
+size_t rw_wear_capacity(const rw_wear *w) { return w ? w->cap : 0; }
+
 void rw_wear_close(rw_wear *w) {
   if (!w) return;
   free(w->hp);

@@ -27,7 +27,6 @@ struct rw_pipeline {
   rw_pt2 *fallback;   /* the same for the AB fallback fit (swapped in) */
   rw_pt2 *flip;       /* a profile mirrored in y (lateral sense retry) */
   size_t aligned_cap; /* of all three */
-  size_t wear_cap[RW_PTYPE_COUNT]; /* max_points of types[t].wear */
 };
 
 /* State of one file's import, passed to the record callback. */
@@ -90,7 +89,6 @@ static rw_status per_type(rw_pipeline *p, rw_profile_type t, rw__per_type **out,
     s = rw_nominal_open(t, 0, &h->nom, err);
     if (s == RW_OK) s = rw_fitter_open(h->nom, &p->o.fit, &h->fit, err);
     if (s == RW_OK) s = rw_wear_open(h->nom, &p->o.wear, &h->wear, err);
-    if (s == RW_OK) p->wear_cap[t] = p->o.wear.max_points;
     if (s != RW_OK) {
       rw_fitter_close(h->fit);
       rw_wear_close(h->wear);
@@ -229,7 +227,7 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
   if (*fit_ok) {
     /* a denser profile than the wear workspace takes: a handle with room
     ** for it and half as much again (rare; then reused) */
-    if (fr.n_aligned > p->wear_cap[r->type]) {
+    if (fr.n_aligned > rw_wear_capacity(h->wear)) {
       rw_wear_opts wo = p->o.wear;
       wo.max_points = fr.n_aligned + fr.n_aligned / 2;
       rw_wear *bigger = NULL;
@@ -237,7 +235,6 @@ static rw_status fit_and_measure(rw_pipeline *p, rw__job *job, const rw_record *
       if (s != RW_OK) return s;
       rw_wear_close(h->wear);
       h->wear = bigger;
-      p->wear_cap[r->type] = wo.max_points;
     }
     rw_rail_wear w;
     s = rw_wear_rail(h->wear, p->aligned, fr.n_aligned, &w, job->err);
@@ -270,7 +267,6 @@ static int on_record(void *ud, const rw_record *r) {
   if (mirrored) {
     rm = *r;
     rm.pts = p->flip;
-    rm.orient ^= RW_ORIENT_MIRRORED_Y;
     r = &rm;
   }
   if (s == RW_OK)

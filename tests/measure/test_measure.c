@@ -479,6 +479,8 @@ static void test_smoothing(void **st) {
   rw_error e;
   assert_int_equal(rw_wear_rail(ws, big, 5000, &rs, &e), RW_ERANGE);
   assert_int_equal(rw_wear_rail(ws, big, 4096, &rs, &e), RW_OK);
+  assert_int_equal(rw_wear_capacity(ws), 4096);
+  assert_int_equal(rw_wear_capacity(NULL), 0);
   free(big);
   free(pts);
   rw_wear_close(ws);
