@@ -416,17 +416,28 @@ static void test_54e1(void **st) {
 ** the noise floor (W1/W2 points within 0.07 mm each, mean below 0.03 mm)
 ** and its noise estimate must find the 0.2 mm; ab mode must sit higher and
 ** further to the gauge side than the truth by the hidden wear. */
-static void test_synth_worn_heads(void **st) {
-  (void)st;
-  rw_nominal *nom = open_nominal(RW_PTYPE_54E1);
-  rw_synth_head *h = NULL;
+/* A 54E1 nominal, a synth head on it and an unworn-mode fitter. */
+static void open_synth_unworn(rw_nominal **nom, rw_synth_head **h, rw_fitter **fu) {
   rw_error e;
-  assert_int_equal(rw_synth_head_open(nom, NULL, &h, &e), RW_OK);
+  *nom = open_nominal(RW_PTYPE_54E1);
+  *h = NULL;
+  *fu = NULL;
+  assert_int_equal(rw_synth_head_open(*nom, NULL, h, &e), RW_OK);
   rw_fit_opts o;
   rw_fit_opts_init(&o);
   o.mode = RW_FIT_UNWORN;
-  rw_fitter *fu = NULL, *fa = NULL;
-  assert_int_equal(rw_fitter_open(nom, &o, &fu, &e), RW_OK);
+  assert_int_equal(rw_fitter_open(*nom, &o, fu, &e), RW_OK);
+}
+
+static void test_synth_worn_heads(void **st) {
+  (void)st;
+  rw_nominal *nom;
+  rw_synth_head *h;
+  rw_fitter *fu, *fa = NULL;
+  open_synth_unworn(&nom, &h, &fu);
+  rw_error e;
+  rw_fit_opts o;
+  rw_fit_opts_init(&o);
   o.mode = RW_FIT_AB;
   assert_int_equal(rw_fitter_open(nom, &o, &fa, &e), RW_OK);
   enum { NS = 16 };
@@ -480,15 +491,11 @@ static void test_synth_worn_heads(void **st) {
 ** outliers; the real outliers (3..10 mm off) are still found. */
 static void test_deep_wear_sparse_flanks(void **st) {
   (void)st;
-  rw_nominal *nom = open_nominal(RW_PTYPE_54E1);
-  rw_synth_head *h = NULL;
+  rw_nominal *nom;
+  rw_synth_head *h;
+  rw_fitter *f;
+  open_synth_unworn(&nom, &h, &f);
   rw_error e;
-  assert_int_equal(rw_synth_head_open(nom, NULL, &h, &e), RW_OK);
-  rw_fit_opts o;
-  rw_fit_opts_init(&o);
-  o.mode = RW_FIT_UNWORN;
-  rw_fitter *f = NULL;
-  assert_int_equal(rw_fitter_open(nom, &o, &f, &e), RW_OK);
   enum { N = 250 };
   static rw_pt2 clean[N], pts[N];
   static unsigned char isout[N];
