@@ -239,6 +239,19 @@ static void test_bad_files_roll_back(void **st_) {
   rw_store_close(st);
 }
 
+/* What a MiniProf file lacks, as `railwear import` options give it: line
+** `line`, track 1, campaign `line`-1 on 2025-01-01, at km. */
+static void given_metadata(rw_import_opts *io, rw_profile_type t, rw_side side,
+                           const char *line, double km) {
+  io->type = t;
+  io->side = side;
+  snprintf(io->line, sizeof io->line, "%s", line);
+  snprintf(io->track, sizeof io->track, "1");
+  snprintf(io->campaign, sizeof io->campaign, "%s-1", line);
+  snprintf(io->date, sizeof io->date, "2025-01-01");
+  io->km = km;
+}
+
 static void test_missing_metadata(void **st_) {
   (void)st_;
   /* a MiniProf file has no campaign: the pipeline names the option */
@@ -257,13 +270,7 @@ static void test_missing_metadata(void **st_) {
   ** its unworn zone is the two vertical side faces, which leave the height
   ** free (fit POOR, ill posed); the pipeline falls back to AB, which reads
   ** a new rail as unworn */
-  o.import.type = RW_PTYPE_60E1;
-  o.import.side = RW_SIDE_LEFT;
-  snprintf(o.import.line, sizeof o.import.line, "MB");
-  snprintf(o.import.track, sizeof o.import.track, "1");
-  snprintf(o.import.campaign, sizeof o.import.campaign, "MB-1");
-  snprintf(o.import.date, sizeof o.import.date, "2025-01-01");
-  o.import.km = 1.0;
+  given_metadata(&o.import, RW_PTYPE_60E1, RW_SIDE_LEFT, "MB", 1.0);
   assert_int_equal(rw_pipeline_open(st, &o, &p, &e), RW_OK);
   rw_import_stats s;
   rc = rw_pipeline_import(p, rwt_fixture("real-profiles/MBench_UIC60_v3.ban"), &s, &e);
@@ -292,13 +299,7 @@ static void import_hr(rw_side side, const char *db, rw_import_stats *s, rw_store
   rw_store *st = fresh_store(db);
   rw_pipeline_opts o;
   rw_pipeline_opts_init(&o);
-  o.import.type = RW_PTYPE_54E1;
-  o.import.side = side;
-  snprintf(o.import.line, sizeof o.import.line, "HR");
-  snprintf(o.import.track, sizeof o.import.track, "1");
-  snprintf(o.import.campaign, sizeof o.import.campaign, "HR-1");
-  snprintf(o.import.date, sizeof o.import.date, "2025-01-01");
-  o.import.km = 2.0;
+  given_metadata(&o.import, RW_PTYPE_54E1, side, "HR", 2.0);
   rw_pipeline *p;
   rw_error e;
   assert_int_equal(rw_pipeline_open(st, &o, &p, &e), RW_OK);
